@@ -1,0 +1,34 @@
+cmake_minimum_required(VERSION 3.20)
+project(idcal VERSION 0.1.0 LANGUAGES CXX)
+
+option(IDCAL_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(IDCAL_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(IDCAL_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Ceres REQUIRED)
+
+# Warnings and options shared by every idcal target (linked PRIVATE).
+add_library(idcal_warnings INTERFACE)
+target_compile_options(idcal_warnings INTERFACE -Wall -Wextra -Wpedantic)
+if(IDCAL_WARNINGS_AS_ERRORS)
+  target_compile_options(idcal_warnings INTERFACE -Werror)
+endif()
+
+add_subdirectory(src)
+
+if(IDCAL_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(IDCAL_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,73 @@
+// Timings of geometric calibration: the 60 shipped UR10 poses per model (reference: scipy
+// least_squares LM, 40-70 ms), and 10,000 synthetic poses with the dense and sparse solvers.
+// Run: build/bench/calibration_benchmark [--benchmark_filter=...]
+#include <string>
+
+#include <benchmark/benchmark.h>
+
+#include "idcal/calibration/calibrator.h"
+#include "idcal/data/csv_reader.h"
+#include "idcal/kinematics/model_factory.h"
+#include "idcal/kinematics/synthetic_robot.h"
+
+namespace idcal {
+namespace {
+
+const PoseDataset& Ur10Data() {
+  static const PoseDataset data =
+      ReadPoseCsv(std::string(IDCAL_SOURCE_DIR) + "/data/ur10/ur10_laser_tracker.csv");
+  return data;
+}
+
+void BM_CalibrateUr10(benchmark::State& state, const std::string& name) {
+  const auto model = CreateKinematicModel(name, Ur10Geometry());
+  const PoseDataset& data = Ur10Data();
+  CalibratorOptions options;
+  options.compute_covariance = false;
+  for (auto _ : state) {
+    const CalibrationSummary summary = Calibrate(*model, data.q, data.measured, options);
+    benchmark::DoNotOptimize(summary.final_cost);
+    state.counters["iterations"] = summary.iterations;
+  }
+}
+
+void BM_CalibrateUr10WithCovariance(benchmark::State& state) {
+  const auto model = CreateKinematicModel("mcpc", Ur10Geometry());
+  const PoseDataset& data = Ur10Data();
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(Calibrate(*model, data.q, data.measured, CalibratorOptions()).stddev);
+  }
+}
+
+void BM_CalibrateSynthetic(benchmark::State& state, LinearSolverKind solver) {
+  const auto model = CreateKinematicModel("mcpc", Ur10Geometry());
+  SyntheticRobotOptions options;
+  options.seed = 1;
+  options.noise_mm = 0.02;
+  const SyntheticRobot robot = MakeSyntheticRobot(*model, options, static_cast<int>(state.range(0)));
+  CalibratorOptions calibrator;
+  calibrator.linear_solver = solver;
+  calibrator.compute_covariance = false;
+  for (auto _ : state) {
+    const CalibrationSummary summary =
+        Calibrate(*model, robot.data.q, robot.data.measured, calibrator);
+    benchmark::DoNotOptimize(summary.final_cost);
+    state.counters["iterations"] = summary.iterations;
+  }
+}
+
+BENCHMARK_CAPTURE(BM_CalibrateUr10, dh, std::string("dh"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_CalibrateUr10, mdh, std::string("mdh"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_CalibrateUr10, poe, std::string("poe"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_CalibrateUr10, cpc, std::string("cpc"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_CalibrateUr10, mcpc, std::string("mcpc"))->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CalibrateUr10WithCovariance)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_CalibrateSynthetic, dense_qr, LinearSolverKind::kDenseQr)
+    ->Arg(10000)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK_CAPTURE(BM_CalibrateSynthetic, sparse_cholesky, LinearSolverKind::kSparseCholesky)
+    ->Arg(10000)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+}  // namespace
+}  // namespace idcal
+
+BENCHMARK_MAIN();

@@ -1,0 +1,87 @@
+// Geometric calibration: Levenberg-Marquardt (Ceres) on the position residuals
+//   r_i = FK(params, q_i) - p_meas_i,   minimise  sum_i rho(|r_i|^2) / 2
+// with the parameters the data cannot determine held fixed (ceres::SubsetManifold), and the
+// standard deviations of the identified ones from the Ceres covariance.
+#ifndef IDCAL_CALIBRATION_CALIBRATOR_H_
+#define IDCAL_CALIBRATION_CALIBRATOR_H_
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "idcal/calibration/identifiability.h"
+#include "idcal/kinematics/kinematic_model.h"
+
+namespace idcal {
+
+enum class LossKind { kNone, kHuber, kCauchy, kSoftL1 };
+enum class LinearSolverKind {
+  kDenseQr,       // Ceres DENSE_QR (Eigen): small pose sets
+  kSparseCholesky // Ceres SPARSE_NORMAL_CHOLESKY on SuiteSparse CHOLMOD: large pose sets
+};
+
+const char* LossKindToString(LossKind kind);
+bool StringToLossKind(const std::string& value, LossKind* kind);
+const char* LinearSolverKindToString(LinearSolverKind kind);
+bool StringToLinearSolverKind(const std::string& value, LinearSolverKind* kind);
+
+struct LossOptions {
+  LossKind kind = LossKind::kNone;
+  // Residual norm [mm] where the robust loss departs from the quadratic (Ceres' `a`).
+  double scale = 1.0;
+};
+// Parses "none", "huber:0.5", "cauchy:1", "soft_l1:0.2" (a kind alone takes scale 1).
+// Throws InputError naming the valid kinds.
+LossOptions ParseLossSpec(const std::string& spec);
+std::string LossSpecToString(const LossOptions& loss);
+
+struct CalibratorOptions {
+  LinearSolverKind linear_solver = LinearSolverKind::kDenseQr;
+  LossOptions loss;
+  // Levenberg-Marquardt stopping rules (Ceres' meanings).
+  int max_iterations = 200;
+  double function_tolerance = 1e-14;
+  double gradient_tolerance = 1e-14;
+  double parameter_tolerance = 1e-12;
+  int num_threads = 1;
+  // Standard deviations from the Ceres covariance at the solution.
+  bool compute_covariance = true;
+  IdentifiabilityOptions identifiability;
+
+  bool IsValid(std::string* error) const;
+};
+
+struct CalibrationSummary {
+  // Whether the parameters can be used (Ceres: converged or ran out of iterations with a
+  // finite cost); `converged` is the stricter Ceres CONVERGENCE.
+  bool usable = false;
+  bool converged = false;
+  std::string message;  // Ceres' termination message
+  int iterations = 0;
+  double initial_cost = 0;  // Ceres cost = 1/2 sum of squared (robustified) residuals [mm^2]
+  double final_cost = 0;
+  double seconds = 0;       // solve time (identifiability and covariance excluded)
+  double total_seconds = 0; // everything Calibrate did
+  IdentifiabilityReport identifiability;  // at the start point, on the calibration poses
+  Eigen::VectorXd start;       // start point (usually the nominal parameters)
+  Eigen::VectorXd parameters;  // identified parameters
+  // Standard deviation of each parameter in its own unit; 0 for fixed ones, NaN when the
+  // covariance could not be computed. Scaled by the residual variance
+  //   sigma^2 = 2 final_cost / (3m - free).
+  Eigen::VectorXd stddev;
+  bool covariance_ok = false;
+  std::string covariance_message;
+  std::vector<bool> is_fixed;  // per parameter
+};
+
+// Calibrates `model` on the poses (q: m x n [rad], measured: m x 3 [mm]) from `start`
+// (the nominal parameters when empty). Throws std::invalid_argument on shape errors or invalid
+// options; numerical trouble is reported in the summary.
+CalibrationSummary Calibrate(const KinematicModel& model, const Eigen::MatrixXd& q,
+                             const Eigen::MatrixXd& measured, const CalibratorOptions& options,
+                             const Eigen::VectorXd& start = Eigen::VectorXd());
+
+}  // namespace idcal
+
+#endif  // IDCAL_CALIBRATION_CALIBRATOR_H_

@@ -1,0 +1,40 @@
+// The files `idcal calibrate` writes: calibration.yaml, residuals.csv, metrics.json.
+#ifndef IDCAL_CLI_CALIBRATION_REPORT_H_
+#define IDCAL_CLI_CALIBRATION_REPORT_H_
+
+#include <string>
+
+#include "idcal/calibration/calibrator.h"
+#include "idcal/core/json_writer.h"
+#include "idcal/data/dataset.h"
+#include "idcal/kinematics/kinematic_model.h"
+
+namespace idcal {
+namespace cli {
+
+// Version of the calibration.yaml layout; bumped on any incompatible change.
+constexpr int kCalibrationFormatVersion = 1;
+
+// calibration.yaml: format/version, model, robot, loss, solver outcome, and per parameter its
+// name, unit, nominal value, identified delta, value, standard deviation and whether it was
+// fixed. Numbers are printed with 17 significant digits (they round-trip).
+std::string CalibrationYaml(const KinematicModel& model, const CalibrationSummary& summary,
+                            const CalibratorOptions& options);
+
+// residuals.csv: id, set (train|test), calibrated x/y/z, meas - calibrated x/y/z and its norm [mm].
+std::string ResidualsCsv(const KinematicModel& model, const Eigen::VectorXd& params,
+                         const PoseDataset& train, const PoseDataset* test);
+
+// metrics.json (see README): model, robot, train/test/nominal_train/nominal_test error stats,
+// identifiability and solver blocks. `test` may be null.
+JsonValue CalibrationMetrics(const KinematicModel& model, const CalibrationSummary& summary,
+                             const CalibratorOptions& options, const PoseDataset& train,
+                             const PoseDataset* test);
+
+// The identifiability block alone (shared with `idcal compare`).
+JsonValue IdentifiabilityJson(const KinematicModel& model, const IdentifiabilityReport& report);
+
+}  // namespace cli
+}  // namespace idcal
+
+#endif  // IDCAL_CLI_CALIBRATION_REPORT_H_

@@ -1,0 +1,37 @@
+// The `idcal` command-line front end: subcommands as functions, so tests can drive them
+// in-process. Exit status: 0 success, 2 bad input (flags, data files), 1 internal failure.
+#ifndef IDCAL_CLI_COMMANDS_H_
+#define IDCAL_CLI_COMMANDS_H_
+
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "idcal/calibration/calibrator.h"
+#include "idcal/cli/flags.h"
+
+namespace idcal {
+namespace cli {
+
+constexpr int kExitOk = 0;
+constexpr int kExitInternal = 1;
+constexpr int kExitBadInput = 2;
+
+// Dispatches args (without the program name) to a subcommand; catches every exception and maps
+// it to an exit status with a one-line message on `err`.
+int Main(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+
+// `idcal calibrate`: one model on a training file (and an optional test file).
+int RunCalibrate(const std::vector<std::string>& args, std::ostream& out);
+// `idcal compare`: every model on one file, in-sample and over seeded random splits.
+int RunCompare(const std::vector<std::string>& args, std::ostream& out);
+
+// Flags shared by the calibration commands (--robot, --loss, --solver, --max-iterations, --fix,
+// --out, --force) and the options they select.
+void AddCalibrationFlags(FlagSet* flags);
+CalibratorOptions CalibratorOptionsFromFlags(const FlagSet& flags);
+
+}  // namespace cli
+}  // namespace idcal
+
+#endif  // IDCAL_CLI_COMMANDS_H_

@@ -1,0 +1,56 @@
+// Atomic creation of an output directory: files are written into a staging directory beside the
+// final path, which is renamed into place by Commit().
+#ifndef IDCAL_CORE_RUN_DIRECTORY_H_
+#define IDCAL_CORE_RUN_DIRECTORY_H_
+
+#include <string>
+
+namespace idcal {
+
+// Owns a staging directory "<final_path>.tmp-<pid>-<counter>". The final directory appears only at
+// Commit(), complete; if the object is destroyed without Commit() the staging directory is removed.
+class RunDirectory {
+ public:
+  // Checks final_path and creates the staging directory (and the parents of final_path). Throws
+  // InputError naming the path when final_path is a non-empty directory or a non-directory and
+  // force is false; std::filesystem::filesystem_error when the staging directory cannot be created.
+  static RunDirectory Create(const std::string& final_path, bool force);
+
+  RunDirectory(RunDirectory&& other) noexcept;
+  RunDirectory& operator=(RunDirectory&& other) noexcept;
+  RunDirectory(const RunDirectory&) = delete;
+  RunDirectory& operator=(const RunDirectory&) = delete;
+  // Removes the staging directory unless committed; never throws.
+  ~RunDirectory();
+
+  // The path of name inside the staging directory. Throws std::logic_error once committed.
+  std::string Path(const std::string& name) const;
+  // Writes content to name inside the staging directory (via name + ".part" and a rename; creates
+  // subdirectories of name as needed). Throws std::runtime_error on I/O failure, std::logic_error
+  // once committed.
+  void WriteFile(const std::string& name, const std::string& content);
+  // Moves the staging directory to final_path, replacing whatever is there (an empty directory, or
+  // anything when force was given): the old one is renamed to "<final_path>.old-<pid>" first and
+  // removed afterwards. Throws InputError if final_path became non-empty meanwhile and force is
+  // false, std::filesystem::filesystem_error if a rename fails, std::logic_error if already
+  // committed. Afterwards the object is inert.
+  void Commit();
+
+  const std::string& final_path() const { return final_path_; }
+  const std::string& staging_path() const { return staging_path_; }
+  bool committed() const { return !active_; }
+
+ private:
+  RunDirectory(std::string final_path, std::string staging_path, bool force);
+  void RemoveStaging() noexcept;
+  void CheckActive(const char* what) const;
+
+  std::string final_path_;
+  std::string staging_path_;
+  bool force_ = false;
+  bool active_ = false;  // true while the staging directory is ours and not yet committed
+};
+
+}  // namespace idcal
+
+#endif  // IDCAL_CORE_RUN_DIRECTORY_H_

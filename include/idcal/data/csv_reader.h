@@ -1,0 +1,24 @@
+// Reading pose data sets from CSV files (schema: data/ur10/README.md).
+#ifndef IDCAL_DATA_CSV_READER_H_
+#define IDCAL_DATA_CSV_READER_H_
+
+#include <istream>
+#include <string>
+
+#include "idcal/data/dataset.h"
+
+namespace idcal {
+
+// Reads a pose CSV file. The header names the columns (any order, exact names): required `id`
+// (integer), `q1`..`qN` (N >= 1, consecutive) and `meas_x/y/z`; optional complete groups
+// `nominal_*`, `calibrated_*`, `residual_*`; other columns are ignored. Accepts CRLF, a UTF-8 BOM,
+// spaces around fields and blank lines. Every problem is reported as an InputError with the file,
+// 1-based line and column name (line 0 for whole-file problems such as a missing file).
+PoseDataset ReadPoseCsv(const std::string& path);
+
+// The same, reading from a stream; source_name is used in messages and stored in the result.
+PoseDataset ParsePoseCsv(std::istream& in, const std::string& source_name);
+
+}  // namespace idcal
+
+#endif  // IDCAL_DATA_CSV_READER_H_

@@ -1,0 +1,55 @@
+# idcal::core -- errors, seeded random numbers, JSON output, run directories, the pose data set.
+add_library(idcal_core
+  core/error.cc
+  core/json_writer.cc
+  core/run_directory.cc
+  core/random.cc
+  core/error_stats.cc
+  data/dataset.cc
+  data/csv_reader.cc
+  data/split.cc
+)
+add_library(idcal::core ALIAS idcal_core)
+target_include_directories(idcal_core PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
+target_link_libraries(idcal_core PUBLIC Eigen3::Eigen PRIVATE idcal_warnings)
+
+# idcal::kinematics -- kinematic error models (one file each), robot presets, synthetic robots.
+add_library(idcal_kinematics
+  kinematics/robot_geometry.cc
+  kinematics/kinematic_model.cc
+  kinematics/chain_model.cc
+  kinematics/dh_model.cc
+  kinematics/mdh_model.cc
+  kinematics/poe_model.cc
+  kinematics/cpc_model.cc
+  kinematics/mcpc_model.cc
+  kinematics/model_factory.cc
+  kinematics/synthetic_robot.cc
+)
+add_library(idcal::kinematics ALIAS idcal_kinematics)
+target_link_libraries(idcal_kinematics PUBLIC idcal::core Ceres::ceres PRIVATE idcal_warnings)
+
+# idcal::calibration -- identifiability analysis and the Ceres calibrator.
+add_library(idcal_calibration
+  calibration/identifiability.cc
+  calibration/calibrator.cc
+)
+add_library(idcal::calibration ALIAS idcal_calibration)
+target_link_libraries(idcal_calibration PUBLIC idcal::kinematics PRIVATE idcal_warnings)
+
+# The command-line front end: a library (so tests can drive it) and the `idcal` executable.
+add_library(idcal_cli
+  cli/flags.cc
+  cli/calibrate_command.cc
+  cli/compare_command.cc
+  cli/calibration_report.cc
+  cli/main_dispatch.cc
+)
+add_library(idcal::cli ALIAS idcal_cli)
+target_link_libraries(idcal_cli PUBLIC idcal::calibration PRIVATE idcal_warnings)
+target_compile_definitions(idcal_cli PRIVATE IDCAL_VERSION="${PROJECT_VERSION}")
+
+add_executable(idcal cli/main.cc)
+target_link_libraries(idcal PRIVATE idcal::cli idcal_warnings)
+set_target_properties(idcal PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

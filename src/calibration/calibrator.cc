@@ -1,0 +1,235 @@
+#include "idcal/calibration/calibrator.h"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <stdexcept>
+
+#include <ceres/ceres.h>
+
+#include "idcal/core/error.h"
+
+namespace idcal {
+
+const char* LossKindToString(LossKind kind) {
+  switch (kind) {
+    case LossKind::kNone:
+      return "none";
+    case LossKind::kHuber:
+      return "huber";
+    case LossKind::kCauchy:
+      return "cauchy";
+    case LossKind::kSoftL1:
+      return "soft_l1";
+  }
+  return "?";
+}
+
+bool StringToLossKind(const std::string& value, LossKind* kind) {
+  for (LossKind k : {LossKind::kNone, LossKind::kHuber, LossKind::kCauchy, LossKind::kSoftL1}) {
+    if (value == LossKindToString(k)) {
+      *kind = k;
+      return true;
+    }
+  }
+  return false;
+}
+
+const char* LinearSolverKindToString(LinearSolverKind kind) {
+  switch (kind) {
+    case LinearSolverKind::kDenseQr:
+      return "dense_qr";
+    case LinearSolverKind::kSparseCholesky:
+      return "sparse_cholesky";
+  }
+  return "?";
+}
+
+bool StringToLinearSolverKind(const std::string& value, LinearSolverKind* kind) {
+  for (LinearSolverKind k : {LinearSolverKind::kDenseQr, LinearSolverKind::kSparseCholesky}) {
+    if (value == LinearSolverKindToString(k)) {
+      *kind = k;
+      return true;
+    }
+  }
+  return false;
+}
+
+LossOptions ParseLossSpec(const std::string& spec) {
+  LossOptions loss;
+  const size_t colon = spec.find(':');
+  const std::string kind = spec.substr(0, colon);
+  if (!StringToLossKind(kind, &loss.kind)) {
+    throw InputError("loss: unknown kind '" + kind + "' (valid: none, huber, cauchy, soft_l1)");
+  }
+  if (colon != std::string::npos) {
+    const std::string value = spec.substr(colon + 1);
+    char* end = nullptr;
+    loss.scale = std::strtod(value.c_str(), &end);
+    if (value.empty() || *end != '\0' || !std::isfinite(loss.scale) || loss.scale <= 0) {
+      throw InputError("loss: scale '" + value + "' is not a positive number");
+    }
+    if (loss.kind == LossKind::kNone) {
+      throw InputError("loss: 'none' takes no scale");
+    }
+  }
+  return loss;
+}
+
+std::string LossSpecToString(const LossOptions& loss) {
+  if (loss.kind == LossKind::kNone) return "none";
+  char buffer[64];
+  std::snprintf(buffer, sizeof(buffer), "%s:%g", LossKindToString(loss.kind), loss.scale);
+  return buffer;
+}
+
+bool CalibratorOptions::IsValid(std::string* error) const {
+  if (max_iterations < 1) {
+    *error = "CalibratorOptions::max_iterations must be >= 1";
+    return false;
+  }
+  if (!(function_tolerance >= 0) || !(gradient_tolerance >= 0) || !(parameter_tolerance >= 0)) {
+    *error = "CalibratorOptions: tolerances must be >= 0";
+    return false;
+  }
+  if (num_threads < 1) {
+    *error = "CalibratorOptions::num_threads must be >= 1";
+    return false;
+  }
+  if (loss.kind != LossKind::kNone && !(loss.scale > 0 && std::isfinite(loss.scale))) {
+    *error = "CalibratorOptions::loss.scale must be a positive number";
+    return false;
+  }
+  return identifiability.IsValid(error);
+}
+
+namespace {
+
+std::unique_ptr<ceres::LossFunction> MakeLoss(const LossOptions& loss) {
+  switch (loss.kind) {
+    case LossKind::kNone:
+      return nullptr;
+    case LossKind::kHuber:
+      return std::make_unique<ceres::HuberLoss>(loss.scale);
+    case LossKind::kCauchy:
+      return std::make_unique<ceres::CauchyLoss>(loss.scale);
+    case LossKind::kSoftL1:
+      return std::make_unique<ceres::SoftLOneLoss>(loss.scale);
+  }
+  return nullptr;
+}
+
+double SecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// Fills summary->stddev from the Ceres covariance of the (single-block) parameter vector.
+void ComputeStddev(ceres::Problem* problem, double* params, int num_params, int num_residuals,
+                   CalibrationSummary* summary) {
+  const int num_free = static_cast<int>(summary->identifiability.free.size());
+  summary->stddev = Eigen::VectorXd::Constant(num_params, std::numeric_limits<double>::quiet_NaN());
+  const int dof = num_residuals - num_free;
+  if (dof <= 0) {
+    summary->covariance_message = "no degrees of freedom left for a residual variance";
+    return;
+  }
+  ceres::Covariance::Options cov_options;
+  cov_options.algorithm_type = ceres::DENSE_SVD;
+  cov_options.null_space_rank = 0;
+  ceres::Covariance covariance(cov_options);
+  const std::vector<std::pair<const double*, const double*>> blocks = {{params, params}};
+  if (!covariance.Compute(blocks, problem)) {
+    summary->covariance_message = "Ceres could not compute the covariance (rank deficient?)";
+    return;
+  }
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> cov(num_params,
+                                                                             num_params);
+  covariance.GetCovarianceBlock(params, params, cov.data());
+  const double sigma2 = 2.0 * summary->final_cost / dof;
+  for (int k = 0; k < num_params; ++k) {
+    summary->stddev(k) = summary->is_fixed[k] ? 0.0 : std::sqrt(std::max(0.0, cov(k, k) * sigma2));
+  }
+  summary->covariance_ok = true;
+}
+
+}  // namespace
+
+CalibrationSummary Calibrate(const KinematicModel& model, const Eigen::MatrixXd& q,
+                             const Eigen::MatrixXd& measured, const CalibratorOptions& options,
+                             const Eigen::VectorXd& start) {
+  const auto t0 = std::chrono::steady_clock::now();
+  std::string error;
+  if (!options.IsValid(&error)) throw std::invalid_argument(error);
+  const int n = model.NumParameters();
+  if (q.cols() != model.NumJoints() || measured.cols() != 3 || q.rows() != measured.rows() ||
+      q.rows() == 0) {
+    throw std::invalid_argument("Calibrate: need m x " + std::to_string(model.NumJoints()) +
+                                " joints and m x 3 measurements with m > 0");
+  }
+  if (start.size() != 0 && start.size() != n) {
+    throw std::invalid_argument("Calibrate: start has the wrong size");
+  }
+
+  CalibrationSummary summary;
+  summary.start = start.size() == 0 ? model.NominalParameters() : start;
+  summary.identifiability =
+      AnalyzeIdentifiability(model, summary.start, q, options.identifiability);
+  summary.is_fixed.assign(n, false);
+  for (int k : summary.identifiability.fixed) summary.is_fixed[k] = true;
+  summary.parameters = summary.start;
+
+  std::unique_ptr<ceres::LossFunction> loss = MakeLoss(options.loss);
+  ceres::Problem::Options problem_options;
+  problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem problem(problem_options);
+  double* params = summary.parameters.data();
+  for (Eigen::Index i = 0; i < q.rows(); ++i) {
+    problem.AddResidualBlock(model.NewPositionResidual(q.row(i).transpose(), measured.row(i).transpose()),
+                             loss.get(), params);
+  }
+  if (summary.identifiability.free.empty()) {
+    problem.SetParameterBlockConstant(params);
+  } else if (!summary.identifiability.fixed.empty()) {
+    problem.SetManifold(params, new ceres::SubsetManifold(n, summary.identifiability.fixed));
+  }
+
+  ceres::Solver::Options solver_options;
+  solver_options.minimizer_type = ceres::TRUST_REGION;
+  solver_options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  if (options.linear_solver == LinearSolverKind::kDenseQr) {
+    solver_options.linear_solver_type = ceres::DENSE_QR;
+  } else {
+    solver_options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+    solver_options.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
+  }
+  solver_options.max_num_iterations = options.max_iterations;
+  solver_options.function_tolerance = options.function_tolerance;
+  solver_options.gradient_tolerance = options.gradient_tolerance;
+  solver_options.parameter_tolerance = options.parameter_tolerance;
+  solver_options.num_threads = options.num_threads;
+  solver_options.logging_type = ceres::SILENT;
+  solver_options.minimizer_progress_to_stdout = false;
+  if (!solver_options.IsValid(&error)) throw std::invalid_argument("Ceres: " + error);
+
+  ceres::Solver::Summary ceres_summary;
+  ceres::Solve(solver_options, &problem, &ceres_summary);
+  summary.usable = ceres_summary.IsSolutionUsable() && summary.parameters.allFinite();
+  summary.converged = ceres_summary.termination_type == ceres::CONVERGENCE;
+  summary.message = ceres_summary.message;
+  summary.iterations = static_cast<int>(ceres_summary.iterations.size()) - 1;
+  summary.initial_cost = ceres_summary.initial_cost;
+  summary.final_cost = ceres_summary.final_cost;
+  summary.seconds = ceres_summary.total_time_in_seconds;
+
+  if (options.compute_covariance && summary.usable) {
+    ComputeStddev(&problem, params, n, 3 * static_cast<int>(q.rows()), &summary);
+  } else {
+    summary.stddev = Eigen::VectorXd::Constant(n, std::numeric_limits<double>::quiet_NaN());
+    summary.covariance_message = options.compute_covariance ? "solution not usable" : "not requested";
+  }
+  summary.total_seconds = SecondsSince(t0);
+  return summary;
+}
+
+}  // namespace idcal

@@ -1,0 +1,152 @@
+#include "idcal/cli/calibration_report.h"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "idcal/core/error_stats.h"
+
+namespace idcal {
+namespace cli {
+namespace {
+
+std::string Num(double value) {
+  if (std::isnan(value)) return ".nan";
+  if (std::isinf(value)) return value > 0 ? ".inf" : "-.inf";
+  char buffer[32];
+  std::snprintf(buffer, sizeof(buffer), "%.17g", value);
+  return buffer;
+}
+
+// Quotes a YAML scalar when it could be misread.
+std::string Quoted(const std::string& text) {
+  std::string out = "\"";
+  for (char c : text) {
+    if (c == '"' || c == '\\') out += '\\';
+    if (c == '\n') {
+      out += "\\n";
+      continue;
+    }
+    out += c;
+  }
+  return out + "\"";
+}
+
+void AppendResidualRows(const KinematicModel& model, const Eigen::VectorXd& params,
+                        const PoseDataset& data, const char* set, std::ostringstream& out) {
+  const Eigen::MatrixXd calibrated = model.Positions(params, data.q);
+  char buffer[512];
+  for (int i = 0; i < data.NumPoses(); ++i) {
+    const Eigen::Vector3d error = (data.measured.row(i) - calibrated.row(i)).transpose();
+    std::snprintf(buffer, sizeof(buffer), "%lld,%s,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n",
+                  data.ids[i], set, calibrated(i, 0), calibrated(i, 1), calibrated(i, 2),
+                  error(0), error(1), error(2), error.norm());
+    out << buffer;
+  }
+}
+
+}  // namespace
+
+std::string CalibrationYaml(const KinematicModel& model, const CalibrationSummary& summary,
+                            const CalibratorOptions& options) {
+  std::ostringstream out;
+  out << "# idcal geometric calibration; parameter units: mm, rad, or 1 (dimensionless)\n";
+  out << "format: idcal-calibration\n";
+  out << "version: " << kCalibrationFormatVersion << "\n";
+  out << "model: " << model.Name() << "\n";
+  out << "robot: " << model.RobotName() << "\n";
+  out << "num_joints: " << model.NumJoints() << "\n";
+  out << "loss: " << LossSpecToString(options.loss) << "\n";
+  out << "linear_solver: " << LinearSolverKindToString(options.linear_solver) << "\n";
+  out << "solver:\n";
+  out << "  usable: " << (summary.usable ? "true" : "false") << "\n";
+  out << "  converged: " << (summary.converged ? "true" : "false") << "\n";
+  out << "  iterations: " << summary.iterations << "\n";
+  out << "  initial_cost: " << Num(summary.initial_cost) << "\n";
+  out << "  final_cost: " << Num(summary.final_cost) << "\n";
+  out << "  message: " << Quoted(summary.message) << "\n";
+  out << "identifiability:\n";
+  out << "  parameters: " << summary.identifiability.num_parameters << "\n";
+  out << "  rank: " << summary.identifiability.rank << "\n";
+  out << "  free: " << summary.identifiability.free.size() << "\n";
+  out << "  condition_number: " << Num(summary.identifiability.condition_number) << "\n";
+  out << "covariance: " << (summary.covariance_ok ? "ok" : Quoted(summary.covariance_message))
+      << "\n";
+  out << "parameters:\n";
+  const std::vector<ParameterInfo>& info = model.Parameters();
+  for (int k = 0; k < model.NumParameters(); ++k) {
+    out << "  - {name: " << info[k].name << ", unit: \"" << ParameterUnitToString(info[k].unit)
+        << "\", nominal: " << Num(model.NominalParameters()(k))
+        << ", delta: " << Num(summary.parameters(k) - model.NominalParameters()(k))
+        << ", value: " << Num(summary.parameters(k)) << ", stddev: " << Num(summary.stddev(k))
+        << ", fixed: " << (summary.is_fixed[k] ? "true" : "false") << "}\n";
+  }
+  return out.str();
+}
+
+std::string ResidualsCsv(const KinematicModel& model, const Eigen::VectorXd& params,
+                         const PoseDataset& train, const PoseDataset* test) {
+  std::ostringstream out;
+  out << "id,set,calibrated_x,calibrated_y,calibrated_z,error_x,error_y,error_z,error_norm\n";
+  AppendResidualRows(model, params, train, "train", out);
+  if (test != nullptr) AppendResidualRows(model, params, *test, "test", out);
+  return out.str();
+}
+
+JsonValue IdentifiabilityJson(const KinematicModel& model, const IdentifiabilityReport& report) {
+  JsonValue fixed = JsonValue::Array();
+  for (int k : report.fixed) fixed.Push(model.Parameters()[k].name);
+  std::vector<double> singular(report.singular_values.data(),
+                               report.singular_values.data() + report.singular_values.size());
+  JsonValue out = JsonValue::Object();
+  out.Set("parameters", report.num_parameters);
+  out.Set("rank", report.rank);
+  out.Set("free", static_cast<int>(report.free.size()));
+  out.Set("condition_number", report.condition_number);
+  out.Set("o1", report.o1);
+  out.Set("o2", report.o2);
+  out.Set("o3", report.o3);
+  out.Set("o4", report.o4);
+  out.Set("fixed", fixed);
+  out.Set("singular_values", JsonValue::NumberArray(singular));
+  return out;
+}
+
+JsonValue CalibrationMetrics(const KinematicModel& model, const CalibrationSummary& summary,
+                             const CalibratorOptions& options, const PoseDataset& train,
+                             const PoseDataset* test) {
+  const Eigen::VectorXd& nominal = model.NominalParameters();
+  JsonValue out = JsonValue::Object();
+  out.Set("model", model.Name());
+  out.Set("robot", model.RobotName());
+  out.Set("train", ToJson(PositionErrorStats(model.Positions(summary.parameters, train.q),
+                                             train.measured)));
+  out.Set("test", test == nullptr ? JsonValue()
+                                  : ToJson(PositionErrorStats(
+                                        model.Positions(summary.parameters, test->q),
+                                        test->measured)));
+  out.Set("nominal_train",
+          ToJson(PositionErrorStats(model.Positions(nominal, train.q), train.measured)));
+  out.Set("nominal_test", test == nullptr ? JsonValue()
+                                          : ToJson(PositionErrorStats(
+                                                model.Positions(nominal, test->q),
+                                                test->measured)));
+  out.Set("identifiability", IdentifiabilityJson(model, summary.identifiability));
+  JsonValue solver = JsonValue::Object();
+  solver.Set("usable", summary.usable);
+  solver.Set("converged", summary.converged);
+  solver.Set("iterations", summary.iterations);
+  solver.Set("seconds", summary.seconds);
+  solver.Set("total_seconds", summary.total_seconds);
+  solver.Set("initial_cost", summary.initial_cost);
+  solver.Set("final_cost", summary.final_cost);
+  solver.Set("message", summary.message);
+  solver.Set("linear_solver", LinearSolverKindToString(options.linear_solver));
+  solver.Set("loss", LossSpecToString(options.loss));
+  solver.Set("covariance", summary.covariance_ok ? std::string("ok") : summary.covariance_message);
+  out.Set("solver", solver);
+  return out;
+}
+
+}  // namespace cli
+}  // namespace idcal

@@ -1,0 +1,145 @@
+#include "idcal/cli/flags.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <sstream>
+#include <utility>
+
+#include "idcal/core/error.h"
+
+namespace idcal {
+namespace cli {
+
+FlagSet::FlagSet(std::string command, std::string summary)
+    : command_(std::move(command)), summary_(std::move(summary)) {}
+
+FlagSet& FlagSet::Add(FlagSpec spec) {
+  specs_.push_back(std::move(spec));
+  return *this;
+}
+
+const FlagSpec* FlagSet::Find(const std::string& name) const {
+  for (const FlagSpec& spec : specs_) {
+    if (spec.name == name) return &spec;
+  }
+  return nullptr;
+}
+
+void FlagSet::Parse(const std::vector<std::string>& args) {
+  const std::string where = "idcal " + command_;
+  for (size_t i = 0; i < args.size(); ++i) {
+    const std::string& arg = args[i];
+    if (arg == "--help" || arg == "-h") {
+      help_ = true;
+      return;
+    }
+    if (arg.rfind("--", 0) != 0) {
+      throw InputError(where + ": unexpected argument '" + arg + "' (see --help)");
+    }
+    std::string name = arg.substr(2), value;
+    bool has_inline_value = false;
+    const size_t eq = name.find('=');
+    if (eq != std::string::npos) {
+      value = name.substr(eq + 1);
+      name = name.substr(0, eq);
+      has_inline_value = true;
+    }
+    const FlagSpec* spec = Find(name);
+    if (spec == nullptr) throw InputError(where + ": unknown flag '--" + name + "' (see --help)");
+    if (values_.count(name)) throw InputError(where + ": flag '--" + name + "' given twice");
+    if (spec->placeholder.empty()) {
+      if (has_inline_value) throw InputError(where + ": switch '--" + name + "' takes no value");
+      value = "true";
+    } else if (!has_inline_value) {
+      if (i + 1 >= args.size()) {
+        throw InputError(where + ": flag '--" + name + "' needs a value " + spec->placeholder);
+      }
+      value = args[++i];
+    }
+    values_[name] = value;
+  }
+  for (const FlagSpec& spec : specs_) {
+    if (spec.required && !values_.count(spec.name)) {
+      throw InputError(where + ": missing required flag '--" + spec.name + " " + spec.placeholder +
+                       "' (see --help)");
+    }
+  }
+}
+
+bool FlagSet::Has(const std::string& name) const { return values_.count(name) > 0; }
+
+std::string FlagSet::Get(const std::string& name) const {
+  const auto it = values_.find(name);
+  if (it != values_.end()) return it->second;
+  const FlagSpec* spec = Find(name);
+  return spec != nullptr ? spec->default_value : std::string();
+}
+
+int FlagSet::GetInt(const std::string& name) const {
+  const std::string text = Get(name);
+  char* end = nullptr;
+  errno = 0;
+  const long value = std::strtol(text.c_str(), &end, 10);
+  if (text.empty() || *end != '\0' || errno != 0 || value < -2147483647L || value > 2147483647L) {
+    throw InputError("idcal " + command_ + ": --" + name + " '" + text + "' is not an integer");
+  }
+  return static_cast<int>(value);
+}
+
+unsigned long long FlagSet::GetUnsigned(const std::string& name) const {
+  const std::string text = Get(name);
+  char* end = nullptr;
+  errno = 0;
+  const unsigned long long value = std::strtoull(text.c_str(), &end, 10);
+  if (text.empty() || text[0] == '-' || *end != '\0' || errno != 0) {
+    throw InputError("idcal " + command_ + ": --" + name + " '" + text +
+                     "' is not a non-negative integer");
+  }
+  return value;
+}
+
+double FlagSet::GetDouble(const std::string& name) const {
+  const std::string text = Get(name);
+  char* end = nullptr;
+  const double value = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || !std::isfinite(value)) {
+    throw InputError("idcal " + command_ + ": --" + name + " '" + text + "' is not a number");
+  }
+  return value;
+}
+
+std::vector<std::string> FlagSet::GetList(const std::string& name) const {
+  std::vector<std::string> items;
+  std::stringstream stream(Get(name));
+  std::string item;
+  while (std::getline(stream, item, ',')) {
+    if (!item.empty()) items.push_back(item);
+  }
+  return items;
+}
+
+std::string FlagSet::Help() const {
+  std::ostringstream out;
+  out << "usage: idcal " << command_;
+  for (const FlagSpec& spec : specs_) {
+    if (!spec.required) continue;
+    out << " --" << spec.name << " " << spec.placeholder;
+  }
+  out << " [flags]\n\n" << summary_ << "\n\nflags:\n";
+  for (const FlagSpec& spec : specs_) {
+    std::string left = "  --" + spec.name + (spec.placeholder.empty() ? "" : " " + spec.placeholder);
+    out << left;
+    if (left.size() < 28) out << std::string(28 - left.size(), ' ');
+    else out << "\n" << std::string(28, ' ');
+    out << spec.help;
+    if (spec.required) out << " (required)";
+    if (!spec.default_value.empty()) out << " [default: " << spec.default_value << "]";
+    out << "\n";
+  }
+  out << "  --help                    show this help\n";
+  return out.str();
+}
+
+}  // namespace cli
+}  // namespace idcal

@@ -1,0 +1,66 @@
+#include <exception>
+#include <new>
+
+#include <glog/logging.h>
+
+#include "idcal/cli/commands.h"
+#include "idcal/core/error.h"
+
+#ifndef IDCAL_VERSION
+#define IDCAL_VERSION "unknown"
+#endif
+
+namespace idcal {
+namespace cli {
+namespace {
+
+const char kUsage[] =
+    "usage: idcal <command> [flags]\n"
+    "\n"
+    "idcal calibrates industrial robots from laser-tracker measurements.\n"
+    "\n"
+    "commands:\n"
+    "  calibrate   calibrate one kinematic error model on a pose file\n"
+    "  compare     calibrate every model, in-sample and over random train/test splits\n"
+    "\n"
+    "Run 'idcal <command> --help' for the flags of a command; 'idcal --version' for the version.\n"
+    "Exit status: 0 success, 2 bad input (flags, data), 1 internal failure.\n";
+
+}  // namespace
+
+int Main(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  // Ceres reports through glog; idcal reports numerical trouble in its own summaries.
+  FLAGS_minloglevel = google::GLOG_FATAL;
+  if (args.empty()) {
+    err << kUsage;
+    return kExitBadInput;
+  }
+  const std::string& command = args[0];
+  const std::vector<std::string> rest(args.begin() + 1, args.end());
+  try {
+    if (command == "--help" || command == "-h" || command == "help") {
+      out << kUsage;
+      return kExitOk;
+    }
+    if (command == "--version") {
+      out << "idcal " << IDCAL_VERSION << "\n";
+      return kExitOk;
+    }
+    if (command == "calibrate") return RunCalibrate(rest, out);
+    if (command == "compare") return RunCompare(rest, out);
+    err << "idcal: unknown command '" << command << "'\n\n" << kUsage;
+    return kExitBadInput;
+  } catch (const InputError& e) {
+    err << "idcal: error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::bad_alloc&) {
+    err << "idcal: internal error: out of memory\n";
+    return kExitInternal;
+  } catch (const std::exception& e) {
+    err << "idcal: internal error: " << e.what() << "\n";
+    return kExitInternal;
+  }
+}
+
+}  // namespace cli
+}  // namespace idcal

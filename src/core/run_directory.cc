@@ -1,0 +1,153 @@
+#include "idcal/core/run_directory.h"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <system_error>
+#include <utility>
+
+#include "idcal/core/error.h"
+
+namespace idcal {
+namespace fs = std::filesystem;
+namespace {
+
+// Distinguishes staging directories created by one process.
+std::atomic<unsigned> staging_counter{0};
+
+// Strips trailing separators so that "out/" and "out" name the same directory.
+std::string StripTrailingSlashes(std::string path) {
+  while (path.size() > 1 && path.back() == '/') path.pop_back();
+  return path;
+}
+
+// True when path exists (without following a final symlink).
+bool Exists(const fs::path& path) {
+  std::error_code ec;
+  return fs::exists(fs::symlink_status(path, ec));
+}
+
+// True when path exists and may not be replaced without force: anything but an empty directory.
+bool IsOccupied(const fs::path& path) {
+  std::error_code ec;
+  const fs::file_status status = fs::symlink_status(path, ec);
+  if (!fs::exists(status)) return false;
+  if (!fs::is_directory(status)) return true;
+  return !fs::is_empty(path, ec) || ec;
+}
+
+// The InputError raised when final_path may not be replaced.
+InputError OccupiedError(const std::string& final_path) {
+  return InputError(final_path, 0, "",
+                    "output directory already exists and is not empty (use --force to replace it)");
+}
+
+}  // namespace
+
+RunDirectory RunDirectory::Create(const std::string& final_path, bool force) {
+  const std::string target = StripTrailingSlashes(final_path);
+  if (target.empty()) throw InputError("output directory path is empty");
+  if (!force && IsOccupied(target)) throw OccupiedError(target);
+  const fs::path parent = fs::path(target).parent_path();
+  if (!parent.empty()) fs::create_directories(parent);
+  // create_directory returns false when the name is taken, so pick the next counter value.
+  const std::string prefix = target + ".tmp-" + std::to_string(::getpid()) + "-";
+  for (;;) {
+    std::string staging = prefix + std::to_string(staging_counter++);
+    if (fs::create_directory(staging)) return RunDirectory(target, std::move(staging), force);
+  }
+}
+
+RunDirectory::RunDirectory(std::string final_path, std::string staging_path, bool force)
+    : final_path_(std::move(final_path)),
+      staging_path_(std::move(staging_path)),
+      force_(force),
+      active_(true) {}
+
+RunDirectory::RunDirectory(RunDirectory&& other) noexcept
+    : final_path_(std::move(other.final_path_)),
+      staging_path_(std::move(other.staging_path_)),
+      force_(other.force_),
+      active_(other.active_) {
+  other.active_ = false;
+}
+
+RunDirectory& RunDirectory::operator=(RunDirectory&& other) noexcept {
+  if (this != &other) {
+    RemoveStaging();
+    final_path_ = std::move(other.final_path_);
+    staging_path_ = std::move(other.staging_path_);
+    force_ = other.force_;
+    active_ = other.active_;
+    other.active_ = false;
+  }
+  return *this;
+}
+
+RunDirectory::~RunDirectory() { RemoveStaging(); }
+
+void RunDirectory::RemoveStaging() noexcept {
+  if (!active_) return;
+  std::error_code ec;
+  fs::remove_all(staging_path_, ec);
+  active_ = false;
+}
+
+void RunDirectory::CheckActive(const char* what) const {
+  if (!active_) throw std::logic_error(std::string("RunDirectory::") + what + " after Commit");
+}
+
+std::string RunDirectory::Path(const std::string& name) const {
+  CheckActive("Path");
+  return (fs::path(staging_path_) / name).string();
+}
+
+void RunDirectory::WriteFile(const std::string& name, const std::string& content) {
+  const fs::path path = Path(name);
+  const fs::path part = path.string() + ".part";
+  std::error_code ec;
+  fs::create_directories(path.parent_path(), ec);
+  {
+    std::ofstream out(part, std::ios::binary | std::ios::trunc);
+    out.write(content.data(), static_cast<std::streamsize>(content.size()));
+    out.flush();
+    out.close();
+    if (!out) {
+      fs::remove(part, ec);
+      throw std::runtime_error("cannot write " + part.string());
+    }
+  }
+  fs::rename(part, path, ec);
+  if (ec) {
+    fs::remove(part, ec);
+    throw std::runtime_error("cannot rename " + part.string() + " to " + path.string());
+  }
+}
+
+void RunDirectory::Commit() {
+  CheckActive("Commit");
+  if (!force_ && IsOccupied(final_path_)) throw OccupiedError(final_path_);
+  std::string old_path;
+  if (Exists(final_path_)) {
+    old_path = final_path_ + ".old-" + std::to_string(::getpid());
+    std::error_code ec;
+    fs::remove_all(old_path, ec);  // left over from an interrupted run of this process id
+    fs::rename(final_path_, old_path);
+  }
+  std::error_code ec;
+  fs::rename(staging_path_, final_path_, ec);
+  if (ec) {
+    // Put the previous directory back before reporting.
+    std::error_code restore_ec;
+    if (!old_path.empty()) fs::rename(old_path, final_path_, restore_ec);
+    throw fs::filesystem_error("cannot move run directory into place", staging_path_, final_path_,
+                               ec);
+  }
+  active_ = false;
+  if (!old_path.empty()) fs::remove_all(old_path, ec);
+}
+
+}  // namespace idcal

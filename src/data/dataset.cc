@@ -1,0 +1,90 @@
+#include "idcal/data/dataset.h"
+
+#include <stdexcept>
+#include <string>
+#include <unordered_map>
+
+#include "idcal/core/error.h"
+
+namespace idcal {
+namespace {
+
+// The given rows of m, in order (indices already checked).
+Eigen::MatrixXd SelectRows(const Eigen::MatrixXd& m, const std::vector<int>& rows) {
+  Eigen::MatrixXd out(static_cast<Eigen::Index>(rows.size()), m.cols());
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    out.row(static_cast<Eigen::Index>(i)) = m.row(rows[i]);
+  }
+  return out;
+}
+
+// a stacked on top of b.
+Eigen::MatrixXd StackRows(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  Eigen::MatrixXd out(a.rows() + b.rows(), a.cols());
+  out << a, b;
+  return out;
+}
+
+// The stacked group when both data sets have it, otherwise none.
+std::optional<Eigen::MatrixXd> StackOptional(const std::optional<Eigen::MatrixXd>& a,
+                                             const std::optional<Eigen::MatrixXd>& b) {
+  if (!a || !b) return std::nullopt;
+  return StackRows(*a, *b);
+}
+
+}  // namespace
+
+PoseDataset PoseDataset::Subset(const std::vector<int>& rows) const {
+  for (int row : rows) {
+    if (row < 0 || row >= NumPoses()) {
+      throw std::out_of_range("PoseDataset::Subset: row " + std::to_string(row) + " outside [0, " +
+                              std::to_string(NumPoses()) + ")");
+    }
+  }
+  PoseDataset out;
+  out.source = source;
+  for (int row : rows) {
+    out.ids.push_back(ids[row]);
+    out.lines.push_back(lines[row]);
+  }
+  out.q = SelectRows(q, rows);
+  out.measured = SelectRows(measured, rows);
+  if (nominal) out.nominal = SelectRows(*nominal, rows);
+  if (calibrated) out.calibrated = SelectRows(*calibrated, rows);
+  if (residual) out.residual = SelectRows(*residual, rows);
+  return out;
+}
+
+PoseDataset PoseDataset::Concatenate(const PoseDataset& a, const PoseDataset& b) {
+  if (a.NumPoses() == 0) return b;
+  if (b.NumPoses() == 0) return a;
+  if (a.NumJoints() != b.NumJoints()) {
+    throw InputError(b.source, 0, "",
+                     "has " + std::to_string(b.NumJoints()) + " joints but " + a.source + " has " +
+                         std::to_string(a.NumJoints()));
+  }
+  std::unordered_map<long long, int> line_of_id;
+  for (std::size_t i = 0; i < a.ids.size(); ++i) line_of_id.emplace(a.ids[i], a.lines[i]);
+  for (std::size_t i = 0; i < b.ids.size(); ++i) {
+    const auto found = line_of_id.find(b.ids[i]);
+    if (found != line_of_id.end()) {
+      throw InputError(b.source, b.lines[i], "id",
+                       "duplicate id " + std::to_string(b.ids[i]) + " (also in " + a.source +
+                           " line " + std::to_string(found->second) + ")");
+    }
+  }
+  PoseDataset out;
+  out.source = a.source == b.source ? a.source : a.source + "+" + b.source;
+  out.ids = a.ids;
+  out.ids.insert(out.ids.end(), b.ids.begin(), b.ids.end());
+  out.lines = a.lines;
+  out.lines.insert(out.lines.end(), b.lines.begin(), b.lines.end());
+  out.q = StackRows(a.q, b.q);
+  out.measured = StackRows(a.measured, b.measured);
+  out.nominal = StackOptional(a.nominal, b.nominal);
+  out.calibrated = StackOptional(a.calibrated, b.calibrated);
+  out.residual = StackOptional(a.residual, b.residual);
+  return out;
+}
+
+}  // namespace idcal

@@ -1,0 +1,205 @@
+#include "idcal/calibration/calibrator.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "idcal/core/error.h"
+#include "idcal/core/error_stats.h"
+#include "idcal/data/csv_reader.h"
+#include "idcal/kinematics/model_factory.h"
+#include "idcal/kinematics/synthetic_robot.h"
+
+namespace idcal {
+namespace {
+
+// Held-out position error of `params` against the true robot, on noise-free poses.
+double HeldOutMaxError(const KinematicModel& model, const Eigen::VectorXd& params,
+                       const KinematicModel& truth_model, const Eigen::VectorXd& truth) {
+  const Eigen::MatrixXd q = RandomJointAngles(200, 6, -M_PI, M_PI, 999);
+  return PositionErrorStats(model.Positions(params, q), truth_model.Positions(truth, q)).max_mm;
+}
+
+class EveryModel : public ::testing::TestWithParam<std::string> {};
+
+// A robot of the model's own family, perturbed, measured without noise: the calibrated model must
+// predict unseen poses exactly.
+TEST_P(EveryModel, RecoversItsOwnSyntheticRobotWithoutNoise) {
+  const auto model = CreateKinematicModel(GetParam(), Ur10Geometry());
+  SyntheticRobotOptions options;
+  options.seed = 21;
+  const SyntheticRobot robot = MakeSyntheticRobot(*model, options, 60);
+  const CalibrationSummary summary =
+      Calibrate(*model, robot.data.q, robot.data.measured, CalibratorOptions());
+  ASSERT_TRUE(summary.usable) << summary.message;
+  EXPECT_LT(summary.final_cost, summary.initial_cost);
+  EXPECT_GT(summary.iterations, 0);
+  EXPECT_LE(HeldOutMaxError(*model, summary.parameters, *model, robot.true_parameters), 1e-6);
+}
+
+INSTANTIATE_TEST_SUITE_P(AllModels, EveryModel, ::testing::ValuesIn(KinematicModelNames()));
+
+class CompleteModel : public ::testing::TestWithParam<std::string> {};
+
+// A general perturbed geometry (an MCPC robot with every parameter disturbed) is representable
+// by each complete model, so each must reach it exactly too.
+TEST_P(CompleteModel, RecoversAGeneralRobotWithoutNoise) {
+  const auto truth_model = CreateKinematicModel("mcpc", Ur10Geometry());
+  SyntheticRobotOptions options;
+  options.seed = 4;
+  const SyntheticRobot robot = MakeSyntheticRobot(*truth_model, options, 60);
+  const auto model = CreateKinematicModel(GetParam(), Ur10Geometry());
+  const CalibrationSummary summary =
+      Calibrate(*model, robot.data.q, robot.data.measured, CalibratorOptions());
+  ASSERT_TRUE(summary.usable) << summary.message;
+  EXPECT_LE(HeldOutMaxError(*model, summary.parameters, *truth_model, robot.true_parameters),
+            1e-6);
+}
+
+INSTANTIATE_TEST_SUITE_P(Complete, CompleteModel, ::testing::Values("mdh", "poe", "cpc", "mcpc"));
+
+TEST(Calibrator, DhCannotRepresentAGeneralRobot) {
+  const auto truth_model = CreateKinematicModel("mcpc", Ur10Geometry());
+  SyntheticRobotOptions options;
+  options.seed = 4;
+  const SyntheticRobot robot = MakeSyntheticRobot(*truth_model, options, 60);
+  const auto dh = CreateKinematicModel("dh", Ur10Geometry());
+  const CalibrationSummary summary =
+      Calibrate(*dh, robot.data.q, robot.data.measured, CalibratorOptions());
+  EXPECT_GT(HeldOutMaxError(*dh, summary.parameters, *truth_model, robot.true_parameters), 1e-3);
+}
+
+// With measurement noise sigma the held-out error is linear in sigma (small-noise regime):
+// doubling sigma doubles it.
+TEST(Calibrator, HeldOutErrorGrowsLinearlyWithNoise) {
+  const auto model = CreateKinematicModel("mdh", Ur10Geometry());
+  std::vector<double> errors;
+  for (double sigma : {0.01, 0.02, 0.04}) {
+    SyntheticRobotOptions options;
+    options.seed = 8;  // same robot, same poses, same noise pattern scaled by sigma
+    options.noise_mm = sigma;
+    const SyntheticRobot robot = MakeSyntheticRobot(*model, options, 60);
+    CalibratorOptions calibrator;
+    calibrator.compute_covariance = false;
+    const CalibrationSummary summary = Calibrate(*model, robot.data.q, robot.data.measured, calibrator);
+    const Eigen::MatrixXd q = RandomJointAngles(300, 6, -M_PI, M_PI, 77);
+    errors.push_back(PositionErrorStats(model->Positions(summary.parameters, q),
+                                        model->Positions(robot.true_parameters, q))
+                         .rms_mm);
+  }
+  EXPECT_GT(errors[0], 1e-4);
+  EXPECT_NEAR(errors[1] / errors[0], 2.0, 0.05);
+  EXPECT_NEAR(errors[2] / errors[1], 2.0, 0.05);
+}
+
+TEST(Calibrator, StandardDeviationsMatchTheActualErrors) {
+  const auto model = CreateKinematicModel("mdh", Ur10Geometry());
+  SyntheticRobotOptions options;
+  options.seed = 12;
+  const SyntheticRobot robot = MakeSyntheticRobot(*model, options, 200);
+  // Only free parameters are comparable with the truth (the fixed ones stay nominal and the free
+  // ones absorb them), so build a truth whose fixed parameters are nominal.
+  Eigen::VectorXd truth = robot.true_parameters;
+  const IdentifiabilityReport report =
+      AnalyzeIdentifiability(*model, model->NominalParameters(), robot.data.q);
+  for (int k : report.fixed) truth(k) = model->NominalParameters()(k);
+  const PoseDataset data = MeasureSyntheticPoses(*model, truth, robot.data.q, 0.05, 99);
+  const CalibrationSummary summary = Calibrate(*model, data.q, data.measured, CalibratorOptions());
+  ASSERT_TRUE(summary.covariance_ok) << summary.covariance_message;
+  double sum_z2 = 0;
+  for (int k : summary.identifiability.free) {
+    ASSERT_GT(summary.stddev(k), 0) << model->Parameters()[k].name;
+    const double z = (summary.parameters(k) - truth(k)) / summary.stddev(k);
+    sum_z2 += z * z;
+  }
+  for (int k : summary.identifiability.fixed) EXPECT_EQ(summary.stddev(k), 0.0);
+  // Mean squared z-score near 1: chi-square with 27 degrees of freedom, divided by 27.
+  const double mean_z2 = sum_z2 / static_cast<double>(summary.identifiability.free.size());
+  EXPECT_GT(mean_z2, 0.3);
+  EXPECT_LT(mean_z2, 2.0);
+}
+
+TEST(Calibrator, RobustLossResistsAnOutlier) {
+  const auto model = CreateKinematicModel("mcpc", Ur10Geometry());
+  SyntheticRobotOptions options;
+  options.seed = 3;
+  options.noise_mm = 0.01;
+  SyntheticRobot robot = MakeSyntheticRobot(*model, options, 60);
+  robot.data.measured(10, 1) += 25.0;  // one gross error
+  CalibratorOptions plain;
+  plain.compute_covariance = false;
+  CalibratorOptions robust = plain;
+  robust.loss = ParseLossSpec("huber:0.1");
+  const double plain_error =
+      HeldOutMaxError(*model, Calibrate(*model, robot.data.q, robot.data.measured, plain).parameters,
+                      *model, robot.true_parameters);
+  const double robust_error = HeldOutMaxError(
+      *model, Calibrate(*model, robot.data.q, robot.data.measured, robust).parameters, *model,
+      robot.true_parameters);
+  EXPECT_GT(plain_error, 1.0);
+  EXPECT_LT(robust_error, 0.2 * plain_error);
+}
+
+TEST(Calibrator, SparseAndDenseSolversAgree) {
+  const auto model = CreateKinematicModel("poe", Ur10Geometry());
+  SyntheticRobotOptions options;
+  options.seed = 31;
+  options.noise_mm = 0.02;
+  const SyntheticRobot robot = MakeSyntheticRobot(*model, options, 80);
+  CalibratorOptions dense;
+  CalibratorOptions sparse;
+  sparse.linear_solver = LinearSolverKind::kSparseCholesky;
+  const Eigen::MatrixXd q = RandomJointAngles(50, 6, -M_PI, M_PI, 2);
+  const Eigen::MatrixXd a =
+      model->Positions(Calibrate(*model, robot.data.q, robot.data.measured, dense).parameters, q);
+  const Eigen::MatrixXd b =
+      model->Positions(Calibrate(*model, robot.data.q, robot.data.measured, sparse).parameters, q);
+  EXPECT_LT((a - b).cwiseAbs().maxCoeff(), 1e-6);
+}
+
+TEST(Calibrator, Ur10DataReachTheReferenceResidual) {
+  // scipy least_squares on the same 60 poses: in-sample mean 0.611 mm (complete), 0.618 (DH).
+  const PoseDataset data =
+      ReadPoseCsv(std::string(IDCAL_SOURCE_DIR) + "/data/ur10/ur10_laser_tracker.csv");
+  for (const std::string& name : KinematicModelNames()) {
+    const auto model = CreateKinematicModel(name, Ur10Geometry());
+    const CalibrationSummary summary = Calibrate(*model, data.q, data.measured, CalibratorOptions());
+    ASSERT_TRUE(summary.converged) << name << ": " << summary.message;
+    const double mean =
+        PositionErrorStats(model->Positions(summary.parameters, data.q), data.measured).mean_mm;
+    EXPECT_NEAR(mean, name == "dh" ? 0.618 : 0.611, 0.0015) << name;
+  }
+}
+
+TEST(Calibrator, LossSpecsParse) {
+  EXPECT_EQ(ParseLossSpec("none").kind, LossKind::kNone);
+  const LossOptions huber = ParseLossSpec("huber:0.5");
+  EXPECT_EQ(huber.kind, LossKind::kHuber);
+  EXPECT_DOUBLE_EQ(huber.scale, 0.5);
+  EXPECT_EQ(ParseLossSpec("cauchy").scale, 1.0);
+  EXPECT_EQ(ParseLossSpec("soft_l1:2").kind, LossKind::kSoftL1);
+  EXPECT_EQ(LossSpecToString(huber), "huber:0.5");
+  EXPECT_THROW(ParseLossSpec("tukey:1"), InputError);
+  EXPECT_THROW(ParseLossSpec("huber:-1"), InputError);
+  EXPECT_THROW(ParseLossSpec("huber:abc"), InputError);
+  EXPECT_THROW(ParseLossSpec("none:1"), InputError);
+}
+
+TEST(Calibrator, BadShapesAndOptionsThrow) {
+  const auto model = CreateKinematicModel("dh", Ur10Geometry());
+  EXPECT_THROW(Calibrate(*model, Eigen::MatrixXd::Zero(5, 6), Eigen::MatrixXd::Zero(4, 3),
+                         CalibratorOptions()),
+               std::invalid_argument);
+  EXPECT_THROW(Calibrate(*model, Eigen::MatrixXd::Zero(5, 5), Eigen::MatrixXd::Zero(5, 3),
+                         CalibratorOptions()),
+               std::invalid_argument);
+  CalibratorOptions bad;
+  bad.max_iterations = 0;
+  std::string error;
+  EXPECT_FALSE(bad.IsValid(&error));
+  EXPECT_THROW(Calibrate(*model, Eigen::MatrixXd::Zero(5, 6), Eigen::MatrixXd::Zero(5, 3), bad),
+               std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace idcal

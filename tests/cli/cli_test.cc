@@ -1,0 +1,170 @@
+// End-to-end tests of the idcal command line, in-process through cli::Main and through the built
+// binary (exit status).
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "idcal/cli/commands.h"
+
+namespace idcal {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kData = std::string(IDCAL_SOURCE_DIR) + "/data/ur10/ur10_laser_tracker.csv";
+
+class CliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("idcal_cli_test_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  int Run(const std::vector<std::string>& args) {
+    out_.str("");
+    err_.str("");
+    return cli::Main(args, out_, err_);
+  }
+  static std::string Slurp(const fs::path& path) {
+    std::ifstream in(path);
+    std::stringstream buffer;
+    buffer << in.rdbuf();
+    return buffer.str();
+  }
+
+  fs::path dir_;
+  std::ostringstream out_, err_;
+};
+
+TEST_F(CliTest, CalibrateWritesTheThreeFiles) {
+  const fs::path out = dir_ / "run";
+  // Train on the file, test on the same file: both blocks get filled.
+  ASSERT_EQ(Run({"calibrate", "--train", kData, "--test", kData, "--model", "mdh", "--out",
+                 out.string()}),
+            0)
+      << err_.str();
+  for (const char* name : {"calibration.yaml", "residuals.csv", "metrics.json"}) {
+    EXPECT_TRUE(fs::exists(out / name)) << name;
+  }
+  const std::string metrics = Slurp(out / "metrics.json");
+  for (const char* key : {"\"model\": \"mdh\"", "\"train\"", "\"test\"", "\"nominal_train\"",
+                          "\"nominal_test\"", "\"rank\": 27", "\"condition_number\"", "\"o1\"",
+                          "\"fixed\"", "\"usable\": true", "\"iterations\"", "\"seconds\""}) {
+    EXPECT_NE(metrics.find(key), std::string::npos) << key << "\n" << metrics;
+  }
+  const std::string yaml = Slurp(out / "calibration.yaml");
+  EXPECT_NE(yaml.find("format: idcal-calibration"), std::string::npos);
+  EXPECT_NE(yaml.find("{name: a2, unit: \"mm\", nominal: -612,"), std::string::npos) << yaml;
+  const std::string residuals = Slurp(out / "residuals.csv");
+  EXPECT_EQ(std::count(residuals.begin(), residuals.end(), '\n'), 1 + 60 + 60);
+  EXPECT_NE(residuals.find("\n1,train,"), std::string::npos);
+  EXPECT_NE(residuals.find("\n1,test,"), std::string::npos);
+  EXPECT_NE(out_.str().find("rank 27"), std::string::npos) << out_.str();
+}
+
+TEST_F(CliTest, RefusesANonEmptyOutputDirectoryUnlessForced) {
+  const fs::path out = dir_ / "run";
+  fs::create_directories(out);
+  std::ofstream(out / "keep.txt") << "earlier results";
+  const std::vector<std::string> args = {"calibrate", "--train", kData, "--model", "dh",
+                                         "--out", out.string()};
+  EXPECT_EQ(Run(args), 2);
+  EXPECT_NE(err_.str().find("--force"), std::string::npos) << err_.str();
+  EXPECT_EQ(Slurp(out / "keep.txt"), "earlier results");
+  std::vector<std::string> forced = args;
+  forced.push_back("--force");
+  EXPECT_EQ(Run(forced), 0) << err_.str();
+  EXPECT_FALSE(fs::exists(out / "keep.txt"));
+  EXPECT_TRUE(fs::exists(out / "metrics.json"));
+}
+
+TEST_F(CliTest, BadDataNamesFileLineAndColumnAndWritesNothing) {
+  const fs::path out = dir_ / "run";
+  const std::string bad = std::string(IDCAL_SOURCE_DIR) + "/tests/data_files/degrees.csv";
+  EXPECT_EQ(Run({"calibrate", "--train", bad, "--model", "dh", "--out", out.string()}), 2);
+  EXPECT_NE(err_.str().find("degrees.csv:3"), std::string::npos) << err_.str();
+  EXPECT_NE(err_.str().find("q2"), std::string::npos) << err_.str();
+  EXPECT_FALSE(fs::exists(out));
+  const std::string missing = std::string(IDCAL_SOURCE_DIR) + "/tests/data_files/missing_meas_z.csv";
+  EXPECT_EQ(Run({"calibrate", "--train", missing, "--model", "dh", "--out", out.string()}), 2);
+  EXPECT_NE(err_.str().find("meas_z"), std::string::npos) << err_.str();
+  EXPECT_EQ(Run({"calibrate", "--train", "/nonexistent.csv", "--model", "dh", "--out",
+                 out.string()}),
+            2);
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST_F(CliTest, BadFlagsAreUsageErrors) {
+  const std::string out = (dir_ / "run").string();
+  EXPECT_EQ(Run({"calibrate", "--train", kData, "--model", "screw", "--out", out}), 2);
+  EXPECT_NE(err_.str().find("mcpc"), std::string::npos) << err_.str();
+  EXPECT_EQ(Run({"calibrate", "--train", kData, "--model", "dh"}), 2);
+  EXPECT_NE(err_.str().find("--out"), std::string::npos) << err_.str();
+  EXPECT_EQ(Run({"calibrate", "--train", kData, "--model", "dh", "--out", out, "--loss", "l3"}), 2);
+  EXPECT_EQ(Run({"calibrate", "--bogus"}), 2);
+  EXPECT_EQ(Run({"frobnicate"}), 2);
+  EXPECT_EQ(Run({}), 2);
+  EXPECT_EQ(Run({"compare", "--data", kData, "--out", out, "--train-size", "60"}), 2);
+}
+
+TEST_F(CliTest, HelpDescribesEveryFlag) {
+  EXPECT_EQ(Run({"--help"}), 0);
+  EXPECT_NE(out_.str().find("calibrate"), std::string::npos);
+  EXPECT_NE(out_.str().find("compare"), std::string::npos);
+  EXPECT_EQ(Run({"calibrate", "--help"}), 0);
+  for (const char* flag : {"--train", "--test", "--model", "--robot", "--loss", "--solver",
+                           "--max-iterations", "--fix", "--out", "--force"}) {
+    EXPECT_NE(out_.str().find(flag), std::string::npos) << flag;
+  }
+  EXPECT_EQ(Run({"compare", "--help"}), 0);
+  for (const char* flag : {"--data", "--models", "--splits", "--train-size", "--seed"}) {
+    EXPECT_NE(out_.str().find(flag), std::string::npos) << flag;
+  }
+  EXPECT_EQ(Run({"--version"}), 0);
+  EXPECT_NE(out_.str().find("idcal "), std::string::npos);
+}
+
+TEST_F(CliTest, CompareIsDeterministicAndWritesItsTable) {
+  const fs::path a = dir_ / "a", b = dir_ / "b";
+  const std::vector<std::string> base = {"compare", "--data", kData, "--models", "dh,mcpc",
+                                         "--splits", "3", "--seed", "5"};
+  std::vector<std::string> args_a = base, args_b = base;
+  args_a.insert(args_a.end(), {"--out", a.string()});
+  args_b.insert(args_b.end(), {"--out", b.string()});
+  ASSERT_EQ(Run(args_a), 0) << err_.str();
+  ASSERT_EQ(Run(args_b), 0) << err_.str();
+  EXPECT_EQ(Slurp(a / "splits.csv"), Slurp(b / "splits.csv"));
+  const std::string table = Slurp(a / "table.md");
+  EXPECT_NE(table.find("| dh | 33 | 25 |"), std::string::npos) << table;
+  EXPECT_NE(table.find("| mcpc | 45 | 27 |"), std::string::npos) << table;
+  const std::string splits = Slurp(a / "splits.csv");
+  EXPECT_EQ(std::count(splits.begin(), splits.end(), '\n'), 1 + 2 * 3);
+  EXPECT_TRUE(fs::exists(a / "metrics.json"));
+  EXPECT_TRUE(fs::exists(a / "table.csv"));
+}
+
+TEST_F(CliTest, BinaryExitStatuses) {
+  const std::string binary = IDCAL_BINARY;
+  const std::string quiet = " >/dev/null 2>&1";
+  EXPECT_EQ(WEXITSTATUS(std::system((binary + " --help" + quiet).c_str())), 0);
+  EXPECT_EQ(WEXITSTATUS(std::system((binary + " calibrate --train /nonexistent.csv --model dh --out " +
+                                     (dir_ / "x").string() + quiet)
+                                        .c_str())),
+            2);
+  EXPECT_EQ(WEXITSTATUS(std::system((binary + " calibrate --train " + kData +
+                                     " --model poe --out " + (dir_ / "ok").string() + quiet)
+                                        .c_str())),
+            0);
+}
+
+}  // namespace
+}  // namespace idcal

@@ -1,0 +1,221 @@
+#include "idcal/core/run_directory.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "idcal/core/error.h"
+
+namespace idcal {
+namespace {
+namespace fs = std::filesystem;
+
+// Gives each test its own scratch directory (tests may run in parallel processes).
+class RunDirectoryTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    root_ = fs::temp_directory_path() /
+            ("idcal_run_directory_test-" + std::to_string(::getpid()) + "-" + info->name());
+    fs::remove_all(root_);
+    fs::create_directories(root_);
+  }
+  void TearDown() override { fs::remove_all(root_); }
+
+  static std::string ReadAll(const fs::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+
+  static void WriteText(const fs::path& path, const std::string& text) {
+    std::ofstream(path, std::ios::binary) << text;
+  }
+
+  // Names of the entries of root_, sorted.
+  std::vector<std::string> RootEntries() const {
+    std::vector<std::string> names;
+    for (const auto& entry : fs::directory_iterator(root_)) {
+      names.push_back(entry.path().filename().string());
+    }
+    std::sort(names.begin(), names.end());
+    return names;
+  }
+
+  fs::path root_;
+};
+
+TEST_F(RunDirectoryTest, CommitMovesCompleteDirectoryIntoPlace) {
+  const std::string final_path = (root_ / "run").string();
+  RunDirectory run = RunDirectory::Create(final_path, false);
+  EXPECT_EQ(run.final_path(), final_path);
+  const std::string prefix = final_path + ".tmp-" + std::to_string(::getpid()) + "-";
+  EXPECT_EQ(run.staging_path().compare(0, prefix.size(), prefix), 0) << run.staging_path();
+  EXPECT_TRUE(fs::is_directory(run.staging_path()));
+  EXPECT_EQ(run.Path("a.json"), run.staging_path() + "/a.json");
+
+  run.WriteFile("a.json", "{}\n");
+  run.WriteFile("sub/b.csv", "x,y\n1,2\n");
+  // Nothing is visible at the final path before Commit.
+  EXPECT_FALSE(fs::exists(final_path));
+  EXPECT_FALSE(fs::exists(run.Path("a.json.part")));
+  EXPECT_EQ(ReadAll(run.Path("a.json")), "{}\n");
+
+  const std::string staging = run.staging_path();
+  run.Commit();
+  EXPECT_TRUE(run.committed());
+  EXPECT_FALSE(fs::exists(staging));
+  EXPECT_EQ(ReadAll(fs::path(final_path) / "a.json"), "{}\n");
+  EXPECT_EQ(ReadAll(fs::path(final_path) / "sub" / "b.csv"), "x,y\n1,2\n");
+  EXPECT_EQ(RootEntries(), std::vector<std::string>{"run"});
+  EXPECT_THROW(run.Commit(), std::logic_error);
+  EXPECT_THROW(run.WriteFile("c", ""), std::logic_error);
+}
+
+TEST_F(RunDirectoryTest, RefusesNonEmptyDirectoryWithoutForce) {
+  const fs::path final_path = root_ / "run";
+  fs::create_directories(final_path);
+  WriteText(final_path / "old.txt", "old");
+  try {
+    RunDirectory::Create(final_path.string(), false);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), final_path.string());
+    EXPECT_EQ(e.line(), 0);
+    EXPECT_NE(std::string(e.what()).find(final_path.string()), std::string::npos);
+    EXPECT_NE(e.message().find("--force"), std::string::npos);
+  }
+  EXPECT_EQ(ReadAll(final_path / "old.txt"), "old");
+  EXPECT_EQ(RootEntries(), std::vector<std::string>{"run"});  // no staging directory left
+}
+
+TEST_F(RunDirectoryTest, RefusesExistingFileWithoutForce) {
+  const fs::path final_path = root_ / "run";
+  WriteText(final_path, "a file");
+  EXPECT_THROW(RunDirectory::Create(final_path.string(), false), InputError);
+  EXPECT_EQ(ReadAll(final_path), "a file");
+}
+
+TEST_F(RunDirectoryTest, ForceReplacesNonEmptyDirectory) {
+  const fs::path final_path = root_ / "run";
+  fs::create_directories(final_path);
+  WriteText(final_path / "old.txt", "old");
+  RunDirectory run = RunDirectory::Create(final_path.string(), true);
+  run.WriteFile("new.txt", "new");
+  // The old content stays intact until Commit.
+  EXPECT_EQ(ReadAll(final_path / "old.txt"), "old");
+  EXPECT_FALSE(fs::exists(final_path / "new.txt"));
+  run.Commit();
+  EXPECT_FALSE(fs::exists(final_path / "old.txt"));
+  EXPECT_EQ(ReadAll(final_path / "new.txt"), "new");
+  EXPECT_EQ(RootEntries(), std::vector<std::string>{"run"});  // the .old- directory is gone
+}
+
+TEST_F(RunDirectoryTest, ForceReplacesFile) {
+  const fs::path final_path = root_ / "run";
+  WriteText(final_path, "a file");
+  RunDirectory run = RunDirectory::Create(final_path.string(), true);
+  run.WriteFile("new.txt", "new");
+  run.Commit();
+  EXPECT_TRUE(fs::is_directory(final_path));
+  EXPECT_EQ(ReadAll(final_path / "new.txt"), "new");
+  EXPECT_EQ(RootEntries(), std::vector<std::string>{"run"});
+}
+
+TEST_F(RunDirectoryTest, EmptyExistingDirectoryIsReplacedWithoutForce) {
+  const fs::path final_path = root_ / "run";
+  fs::create_directories(final_path);
+  RunDirectory run = RunDirectory::Create(final_path.string(), false);
+  run.WriteFile("x.txt", "x");
+  run.Commit();
+  EXPECT_EQ(ReadAll(final_path / "x.txt"), "x");
+  EXPECT_EQ(RootEntries(), std::vector<std::string>{"run"});
+}
+
+TEST_F(RunDirectoryTest, CommitRefusesIfDirectoryFilledMeanwhile) {
+  const fs::path final_path = root_ / "run";
+  RunDirectory run = RunDirectory::Create(final_path.string(), false);
+  fs::create_directories(final_path);
+  WriteText(final_path / "other.txt", "other");
+  EXPECT_THROW(run.Commit(), InputError);
+  EXPECT_EQ(ReadAll(final_path / "other.txt"), "other");
+  EXPECT_FALSE(run.committed());
+}
+
+TEST_F(RunDirectoryTest, DestructionWithoutCommitRemovesStaging) {
+  const fs::path final_path = root_ / "run";
+  std::string staging;
+  {
+    RunDirectory run = RunDirectory::Create(final_path.string(), false);
+    staging = run.staging_path();
+    run.WriteFile("partial.json", "{");
+    EXPECT_TRUE(fs::exists(staging));
+  }
+  EXPECT_FALSE(fs::exists(staging));
+  EXPECT_FALSE(fs::exists(final_path));
+  EXPECT_TRUE(RootEntries().empty());
+}
+
+TEST_F(RunDirectoryTest, DestructionDuringExceptionLeavesNoFinalDirectory) {
+  const fs::path final_path = root_ / "run";
+  try {
+    RunDirectory run = RunDirectory::Create(final_path.string(), false);
+    run.WriteFile("half.csv", "1,2\n");
+    throw std::runtime_error("calibration failed");
+  } catch (const std::runtime_error&) {
+  }
+  EXPECT_FALSE(fs::exists(final_path));
+  EXPECT_TRUE(RootEntries().empty());
+}
+
+TEST_F(RunDirectoryTest, CreatesParentDirectories) {
+  const fs::path final_path = root_ / "a" / "b" / "run";
+  RunDirectory run = RunDirectory::Create(final_path.string(), false);
+  EXPECT_TRUE(fs::is_directory(root_ / "a" / "b"));
+  run.WriteFile("f", "1");
+  run.Commit();
+  EXPECT_EQ(ReadAll(final_path / "f"), "1");
+}
+
+TEST_F(RunDirectoryTest, TrailingSlashNamesTheSameDirectory) {
+  RunDirectory run = RunDirectory::Create((root_ / "run").string() + "/", false);
+  EXPECT_EQ(run.final_path(), (root_ / "run").string());
+  run.Commit();
+  EXPECT_EQ(RootEntries(), std::vector<std::string>{"run"});
+}
+
+TEST_F(RunDirectoryTest, StagingNamesAreDistinctAndMoveTransfersOwnership) {
+  const fs::path final_path = root_ / "run";
+  RunDirectory first = RunDirectory::Create(final_path.string(), false);
+  RunDirectory second = RunDirectory::Create(final_path.string(), false);
+  EXPECT_NE(first.staging_path(), second.staging_path());
+  const std::string first_staging = first.staging_path();
+  const std::string second_staging = second.staging_path();
+  RunDirectory moved(std::move(first));
+  EXPECT_EQ(moved.staging_path(), first_staging);
+  EXPECT_TRUE(fs::exists(first_staging));
+  moved = std::move(second);  // discards moved's original staging directory
+  EXPECT_FALSE(fs::exists(first_staging));
+  EXPECT_TRUE(fs::exists(second_staging));
+  moved.WriteFile("x", "y");
+  moved.Commit();
+  EXPECT_EQ(ReadAll(final_path / "x"), "y");
+  EXPECT_EQ(RootEntries(), std::vector<std::string>{"run"});
+}
+
+TEST_F(RunDirectoryTest, WriteFailureThrowsRuntimeError) {
+  RunDirectory run = RunDirectory::Create((root_ / "run").string(), false);
+  fs::create_directories(run.Path("blocked.txt"));  // a directory where the file should go
+  EXPECT_THROW(run.WriteFile("blocked.txt", "x"), std::runtime_error);
+  EXPECT_FALSE(fs::exists(run.Path("blocked.txt.part")));
+}
+
+}  // namespace
+}  // namespace idcal

@@ -1,0 +1,253 @@
+#include "idcal/data/csv_reader.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "idcal/core/error.h"
+
+namespace idcal {
+namespace {
+
+constexpr char kSource[] = "test.csv";
+
+PoseDataset Parse(const std::string& text) {
+  std::istringstream in(text);
+  return ParsePoseCsv(in, kSource);
+}
+
+// Parses text and checks that it fails with an InputError at the given line and field whose
+// message contains the given fragment.
+void ExpectInputError(const std::string& text, int line, const std::string& field,
+                      const std::string& fragment) {
+  try {
+    Parse(text);
+    ADD_FAILURE() << "no InputError for:\n" << text;
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), kSource) << e.what();
+    EXPECT_EQ(e.line(), line) << e.what();
+    EXPECT_EQ(e.field(), field) << e.what();
+    EXPECT_NE(e.message().find(fragment), std::string::npos) << e.what();
+  }
+}
+
+const std::string kHeader = "id,q1,q2,meas_x,meas_y,meas_z\n";
+
+TEST(ParsePoseCsvTest, MinimalFile) {
+  const PoseDataset data = Parse(kHeader +
+                                 "7,0.1,-0.2,100.5,-20.25,3\n"
+                                 "9,1.5,2.5,-1e2,0.5,6.25\n");
+  EXPECT_EQ(data.source, kSource);
+  ASSERT_EQ(data.NumPoses(), 2);
+  ASSERT_EQ(data.NumJoints(), 2);
+  EXPECT_EQ(data.ids, (std::vector<long long>{7, 9}));
+  EXPECT_EQ(data.lines, (std::vector<int>{2, 3}));
+  EXPECT_EQ(data.q(0, 0), 0.1);
+  EXPECT_EQ(data.q(0, 1), -0.2);
+  EXPECT_EQ(data.q(1, 1), 2.5);
+  EXPECT_EQ(data.measured.rows(), 2);
+  EXPECT_EQ(data.measured.cols(), 3);
+  EXPECT_EQ(data.measured(0, 0), 100.5);
+  EXPECT_EQ(data.measured(0, 1), -20.25);
+  EXPECT_EQ(data.measured(1, 0), -100.0);
+  EXPECT_EQ(data.measured(1, 2), 6.25);
+  EXPECT_FALSE(data.nominal.has_value());
+  EXPECT_FALSE(data.calibrated.has_value());
+  EXPECT_FALSE(data.residual.has_value());
+}
+
+TEST(ParsePoseCsvTest, ColumnOrderDoesNotMatterAndExtrasAreIgnored) {
+  const PoseDataset a = Parse(
+      "id,q1,q2,meas_x,meas_y,meas_z,nominal_x,nominal_y,nominal_z\n"
+      "1,0.5,0.25,10,20,30,11,21,31\n");
+  const PoseDataset b = Parse(
+      "nominal_z,meas_z,comment,q2,nominal_x,id,meas_x,nominal_y,meas_y,q1\n"
+      "31,30,hello,0.25,11,1,10,21,20,0.5\n");
+  EXPECT_EQ(a.ids, b.ids);
+  EXPECT_EQ(a.q, b.q);
+  EXPECT_EQ(a.measured, b.measured);
+  ASSERT_TRUE(b.nominal.has_value());
+  EXPECT_EQ(*a.nominal, *b.nominal);
+  EXPECT_EQ((*b.nominal)(0, 2), 31.0);
+  EXPECT_EQ(b.q(0, 0), 0.5);
+  EXPECT_EQ(b.measured(0, 1), 20.0);
+}
+
+TEST(ParsePoseCsvTest, ToleratesBomCrlfSpacesAndBlankLines) {
+  const PoseDataset data = Parse(
+      "\xEF\xBB\xBFid , q1,meas_x,meas_y,meas_z\r\n"
+      "\r\n"
+      " 3 ,\t-9.3571000000000001E-2 , 1,2,3\r\n"
+      "   \r\n"
+      "4,+0.5,4,5,6\r\n"
+      "\r\n"
+      "\n");
+  ASSERT_EQ(data.NumPoses(), 2);
+  EXPECT_EQ(data.NumJoints(), 1);
+  EXPECT_EQ(data.ids, (std::vector<long long>{3, 4}));
+  EXPECT_EQ(data.lines, (std::vector<int>{3, 5}));
+  EXPECT_EQ(data.q(0, 0), -9.3571000000000001E-2);
+  EXPECT_EQ(data.q(1, 0), 0.5);
+  EXPECT_EQ(data.measured(1, 2), 6.0);
+}
+
+TEST(ParsePoseCsvTest, JointCountIsTheLongestRunFromQ1) {
+  const PoseDataset data =
+      Parse("id,q3,q1,q2,meas_x,meas_y,meas_z,q0,qx\n1,0.3,0.1,0.2,1,2,3,9,9\n");
+  ASSERT_EQ(data.NumJoints(), 3);
+  EXPECT_EQ(data.q(0, 0), 0.1);
+  EXPECT_EQ(data.q(0, 2), 0.3);
+}
+
+TEST(ParsePoseCsvTest, AllOptionalGroups) {
+  const PoseDataset data = Parse(
+      "id,q1,meas_x,meas_y,meas_z,nominal_x,nominal_y,nominal_z,calibrated_x,calibrated_y,"
+      "calibrated_z,residual_x,residual_y,residual_z\n"
+      "1,0,1,2,3,4,5,6,7,8,9,10,11,12\n");
+  ASSERT_TRUE(data.nominal && data.calibrated && data.residual);
+  EXPECT_EQ((*data.nominal)(0, 0), 4.0);
+  EXPECT_EQ((*data.calibrated)(0, 1), 8.0);
+  EXPECT_EQ((*data.residual)(0, 2), 12.0);
+}
+
+TEST(ParsePoseCsvTest, JointLimitIsTwoPi) {
+  EXPECT_EQ(Parse(kHeader + "1,6.28,-6.28,0,0,0\n").q(0, 1), -6.28);
+  ExpectInputError(kHeader + "1,0.5,0,0,0,0\n2,90,0,0,0,0\n", 3, "q1",
+                   "beyond ±2π rad: the file is probably in degrees");
+  ExpectInputError(kHeader + "1,0.5,-6.3,0,0,0\n", 2, "q2", "beyond ±2π rad");
+}
+
+TEST(ParsePoseCsvTest, EmptyFile) {
+  ExpectInputError("", 0, "", "empty");
+  ExpectInputError("\n  \r\n\n", 0, "", "empty");
+}
+
+TEST(ParsePoseCsvTest, HeaderOnly) {
+  ExpectInputError(kHeader, 0, "", "no data rows");
+  ExpectInputError(kHeader + "\r\n\n", 0, "", "no data rows");
+}
+
+TEST(ParsePoseCsvTest, MissingRequiredColumns) {
+  ExpectInputError("q1,q2,meas_x,meas_y,meas_z\n0,0,0,0,0\n", 1, "id", "missing required column");
+  ExpectInputError("id,q2,meas_x,meas_y,meas_z\n1,0,0,0,0\n", 1, "q1", "missing required column");
+  ExpectInputError("id,q1,q2,meas_x,meas_z\n1,0,0,0,0\n", 1, "meas_y", "missing required column");
+  ExpectInputError("id,q1,meas_x,meas_y\n1,0,0,0\n", 1, "meas_z", "missing required column");
+  // The header is the first non-blank line.
+  ExpectInputError("\n\nid,q1,meas_x,meas_y\n1,0,0,0\n", 3, "meas_z", "missing required column");
+}
+
+TEST(ParsePoseCsvTest, GapInJointColumns) {
+  ExpectInputError("id,q1,q2,q4,meas_x,meas_y,meas_z\n1,0,0,0,0,0,0\n", 1, "q3", "q4 is present");
+}
+
+TEST(ParsePoseCsvTest, IncompleteOptionalGroup) {
+  ExpectInputError(
+      kHeader.substr(0, kHeader.size() - 1) + ",nominal_x,nominal_z\n1,0,0,0,0,0,0,0\n", 1,
+      "nominal_y", "missing column");
+  ExpectInputError(kHeader.substr(0, kHeader.size() - 1) + ",residual_y\n1,0,0,0,0,0,0\n", 1,
+                   "residual_x", "missing column");
+}
+
+TEST(ParsePoseCsvTest, DuplicateHeaderName) {
+  ExpectInputError("id,q1,meas_x,meas_y,meas_z,q1\n1,0,0,0,0,0\n", 1, "q1", "duplicate column");
+}
+
+TEST(ParsePoseCsvTest, WrongFieldCount) {
+  ExpectInputError(kHeader + "1,0,0,0,0,0\n2,0,0,0,0\n", 3, "", "expected 6 fields, got 5");
+  ExpectInputError(kHeader + "1,0,0,0,0,0,7\n", 2, "", "expected 6 fields, got 7");
+}
+
+TEST(ParsePoseCsvTest, EmptyValue) {
+  ExpectInputError(kHeader + "1,0,0,,0,0\n", 2, "meas_x", "empty value");
+  ExpectInputError(kHeader + "1,0,0,0,0,  \n", 2, "meas_z", "empty value");
+  ExpectInputError(kHeader + " ,0,0,0,0,0\n", 2, "id", "empty value");
+}
+
+TEST(ParsePoseCsvTest, NonNumericValue) {
+  ExpectInputError(kHeader + "1,0,abc,0,0,0\n", 2, "q2", "not a number: 'abc'");
+  ExpectInputError(kHeader + "1,0,0,0,1.5x,0\n", 2, "meas_y", "not a number");
+  ExpectInputError(kHeader + "1,0,0,0,1 2,0\n", 2, "meas_y", "not a number");
+}
+
+TEST(ParsePoseCsvTest, NonFiniteValue) {
+  ExpectInputError(kHeader + "1,nan,0,0,0,0\n", 2, "q1", "non-finite");
+  ExpectInputError(kHeader + "1,0,0,inf,0,0\n", 2, "meas_x", "non-finite");
+  ExpectInputError(kHeader + "1,0,0,0,0,-Infinity\n", 2, "meas_z", "non-finite");
+  ExpectInputError(kHeader + "1,0,0,0,1e999,0\n", 2, "meas_y", "non-finite");
+}
+
+TEST(ParsePoseCsvTest, NonFiniteValueInOptionalGroup) {
+  ExpectInputError(
+      "id,q1,meas_x,meas_y,meas_z,calibrated_x,calibrated_y,calibrated_z\n1,0,0,0,0,0,NaN,0\n", 2,
+      "calibrated_y", "non-finite");
+}
+
+TEST(ParsePoseCsvTest, IdMustBeAnInteger) {
+  ExpectInputError(kHeader + "1.5,0,0,0,0,0\n", 2, "id", "not an integer");
+  ExpectInputError(kHeader + "x,0,0,0,0,0\n", 2, "id", "not an integer");
+  ExpectInputError(kHeader + "99999999999999999999,0,0,0,0,0\n", 2, "id", "out of range");
+  EXPECT_EQ(Parse(kHeader + "-12,0,0,0,0,0\n").ids[0], -12);
+}
+
+TEST(ParsePoseCsvTest, DuplicateId) {
+  ExpectInputError(kHeader + "5,0,0,0,0,0\n6,0,0,0,0,0\n\n5,0,0,0,0,0\n", 5, "id",
+                   "duplicate id 5 (first on line 2)");
+}
+
+TEST(ReadPoseCsvTest, MissingFile) {
+  const std::string path = "/nonexistent/idcal/poses.csv";
+  try {
+    ReadPoseCsv(path);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), path);
+    EXPECT_EQ(e.line(), 0);
+    EXPECT_EQ(e.field(), "");
+    EXPECT_NE(e.message().find("cannot open"), std::string::npos);
+  }
+}
+
+TEST(ReadPoseCsvTest, ReadsFromDiskWithFileNameInErrors) {
+  const std::filesystem::path path =
+      std::filesystem::temp_directory_path() /
+      ("idcal_csv_reader_test-" + std::to_string(::getpid()) + ".csv");
+  std::ofstream(path) << kHeader << "1,0,0,0,0,0\n2,0,x,0,0,0\n";
+  try {
+    ReadPoseCsv(path.string());
+    ADD_FAILURE() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), path.string());
+    EXPECT_EQ(e.line(), 3);
+    EXPECT_EQ(e.field(), "q2");
+  }
+  std::filesystem::remove(path);
+}
+
+TEST(ReadPoseCsvTest, Ur10LaserTrackerFile) {
+  const std::string path = std::string(IDCAL_SOURCE_DIR) + "/data/ur10/ur10_laser_tracker.csv";
+  const PoseDataset data = ReadPoseCsv(path);
+  EXPECT_EQ(data.source, path);
+  EXPECT_EQ(data.NumPoses(), 60);
+  EXPECT_EQ(data.NumJoints(), 6);
+  EXPECT_EQ(data.measured.rows(), 60);
+  ASSERT_TRUE(data.nominal && data.calibrated && data.residual);
+  EXPECT_EQ(data.nominal->rows(), 60);
+  EXPECT_EQ(data.ids.front(), 1);
+  EXPECT_EQ(data.ids[1], 4);
+  EXPECT_EQ(data.lines.front(), 2);
+  EXPECT_EQ(data.lines.back(), 61);
+  // Values of the first row, exactly as printed in the file.
+  EXPECT_EQ(data.q(0, 0), -0.86272256123136426);
+  EXPECT_EQ(data.measured(0, 0), -672.31157399999995);
+  EXPECT_EQ((*data.residual)(0, 1), -9.3571000000000001E-2);
+  // The README's summary: |meas - nominal| mean 4.66 mm, |meas - calibrated| mean 0.61 mm.
+  EXPECT_NEAR((data.measured - *data.nominal).rowwise().norm().mean(), 4.66, 0.005);
+  EXPECT_NEAR((data.measured - *data.calibrated).rowwise().norm().mean(), 0.61, 0.005);
+}
+
+}  // namespace
+}  // namespace idcal

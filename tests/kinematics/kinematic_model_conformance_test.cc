@@ -1,0 +1,206 @@
+// Conformance suite run against every kinematic error model of the factory.
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <set>
+#include <string>
+
+#include <ceres/cost_function.h>
+#include <gtest/gtest.h>
+
+#include "idcal/core/error.h"
+#include "idcal/data/csv_reader.h"
+#include "idcal/kinematics/model_factory.h"
+#include "idcal/kinematics/synthetic_robot.h"
+
+namespace idcal {
+namespace {
+
+PoseDataset Ur10Data() {
+  return ReadPoseCsv(std::string(IDCAL_SOURCE_DIR) + "/data/ur10/ur10_laser_tracker.csv");
+}
+
+// The UR10 table without the MCPC rounding: every model then describes the same robot exactly.
+RobotGeometry ExactUr10() {
+  RobotGeometry g = Ur10Geometry();
+  g.mcpc_rotation_alpha.clear();
+  return g;
+}
+
+// A 3-joint arm with an offset and no parallel-axis special case, to show nothing assumes 6 joints.
+RobotGeometry ThreeJointArm() {
+  RobotGeometry g;
+  g.name = "three_joint";
+  g.theta_offset = {0.1, -0.2, 0.3};
+  g.d = {300.0, 50.0, 20.0};
+  g.a = {100.0, 400.0, 250.0};
+  g.alpha = {M_PI / 2, 0.3, -M_PI / 2};
+  g.tool_point = Eigen::Vector3d(10.0, -20.0, 30.0);
+  return g;
+}
+
+class ModelConformance : public ::testing::TestWithParam<std::string> {
+ protected:
+  std::unique_ptr<KinematicModel> Make(const RobotGeometry& g) const {
+    return CreateKinematicModel(GetParam(), g);
+  }
+};
+
+TEST_P(ModelConformance, LayoutIsConsistent) {
+  const auto model = Make(Ur10Geometry());
+  EXPECT_EQ(model->Name(), GetParam());
+  EXPECT_EQ(model->RobotName(), "ur10");
+  EXPECT_EQ(model->NumJoints(), 6);
+  const int n = model->NumParameters();
+  EXPECT_EQ(model->NominalParameters().size(), n);
+  std::set<std::string> names;
+  for (const ParameterInfo& p : model->Parameters()) names.insert(p.name);
+  EXPECT_EQ(static_cast<int>(names.size()), n) << "parameter names must be unique";
+  std::vector<int> priority = model->IdentificationPriority();
+  std::sort(priority.begin(), priority.end());
+  ASSERT_EQ(static_cast<int>(priority.size()), n);
+  for (int k = 0; k < n; ++k) EXPECT_EQ(priority[k], k);
+  int total = 0;
+  for (int size : model->BlockSizes()) total += size;
+  EXPECT_EQ(total, n);
+  EXPECT_EQ(model->FindParameter(model->Parameters()[3].name), 3);
+  EXPECT_EQ(model->FindParameter("no_such_parameter"), -1);
+}
+
+TEST_P(ModelConformance, NominalMatchesDhOnDataAndRandomPoses) {
+  const PoseDataset data = Ur10Data();
+  const Eigen::MatrixXd random = RandomJointAngles(200, 6, -M_PI, M_PI, 7);
+  for (const Eigen::MatrixXd* q : {&data.q, &random}) {
+    const auto dh = CreateKinematicModel("dh", ExactUr10());
+    const auto model = Make(ExactUr10());
+    const Eigen::MatrixXd expected = dh->Positions(dh->NominalParameters(), *q);
+    const Eigen::MatrixXd actual = model->Positions(model->NominalParameters(), *q);
+    EXPECT_LT((actual - expected).cwiseAbs().maxCoeff(), 1e-9);
+  }
+}
+
+TEST_P(ModelConformance, NominalMatchesDhOnAThreeJointArm) {
+  const auto dh = CreateKinematicModel("dh", ThreeJointArm());
+  const auto model = Make(ThreeJointArm());
+  EXPECT_EQ(model->NumJoints(), 3);
+  const Eigen::MatrixXd q = RandomJointAngles(50, 3, -M_PI, M_PI, 3);
+  const Eigen::MatrixXd expected = dh->Positions(dh->NominalParameters(), q);
+  EXPECT_LT((model->Positions(model->NominalParameters(), q) - expected).cwiseAbs().maxCoeff(),
+            1e-9);
+}
+
+TEST_P(ModelConformance, Ur10PresetStaysWithinTheRoundingOfTheDataSet) {
+  // With the preset's alpha = 1.5708 in the MCPC rotation the models differ by at most the
+  // effect of that rounding (the data README measured 0.005 mm).
+  const PoseDataset data = Ur10Data();
+  const auto model = Make(Ur10Geometry());
+  const Eigen::MatrixXd nominal = model->Positions(model->NominalParameters(), data.q);
+  EXPECT_LT((nominal - *data.nominal).cwiseAbs().maxCoeff(), 0.005);
+}
+
+TEST_P(ModelConformance, AutodiffJacobianMatchesCentralDifferences) {
+  const PoseDataset data = Ur10Data();
+  const auto model = Make(Ur10Geometry());
+  // At the nominal point and at a perturbed one (so no term is trivially zero).
+  SyntheticRobotOptions perturb;
+  perturb.seed = 11;
+  const Eigen::VectorXd perturbed = MakeSyntheticRobot(*model, perturb, 1).true_parameters;
+  for (const Eigen::VectorXd& params : {model->NominalParameters(), perturbed}) {
+    for (int pose : {0, 17, 42}) {
+      const Eigen::VectorXd q = data.q.row(pose).transpose();
+      const Eigen::MatrixXd J = model->PositionJacobian(params, q);
+      ASSERT_EQ(J.rows(), 3);
+      ASSERT_EQ(J.cols(), model->NumParameters());
+      for (int k = 0; k < model->NumParameters(); ++k) {
+        const double h = 1e-6 * std::max(1.0, std::abs(params(k)));
+        Eigen::VectorXd plus = params, minus = params;
+        plus(k) += h;
+        minus(k) -= h;
+        const Eigen::Vector3d fd = (model->Position(plus, q) - model->Position(minus, q)) / (2 * h);
+        for (int c = 0; c < 3; ++c) {
+          EXPECT_NEAR(J(c, k), fd(c), 1e-5 * (1.0 + std::abs(fd(c))))
+              << model->Parameters()[k].name << " coordinate " << c << " pose " << pose;
+        }
+      }
+    }
+  }
+}
+
+TEST_P(ModelConformance, JetAndDoubleEvaluationsAgree) {
+  const PoseDataset data = Ur10Data();
+  const auto model = Make(Ur10Geometry());
+  const Eigen::VectorXd params = model->NominalParameters();
+  for (int pose = 0; pose < data.NumPoses(); pose += 7) {
+    const Eigen::VectorXd q = data.q.row(pose).transpose();
+    const Eigen::Vector3d measured = data.measured.row(pose).transpose();
+    std::unique_ptr<ceres::CostFunction> cost(model->NewPositionResidual(q, measured));
+    ASSERT_EQ(cost->num_residuals(), 3);
+    const double* blocks[] = {params.data()};
+    double r_double[3], r_jet[3];
+    std::vector<double> jac(3 * model->NumParameters());
+    double* jacs[] = {jac.data()};
+    ASSERT_TRUE(cost->Evaluate(blocks, r_double, nullptr));  // double path
+    ASSERT_TRUE(cost->Evaluate(blocks, r_jet, jacs));        // ceres::Jet path
+    const Eigen::Vector3d expected = model->Position(params, q) - measured;
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_NEAR(r_double[c], expected(c), 1e-12);
+      EXPECT_NEAR(r_jet[c], r_double[c], 1e-12);
+    }
+  }
+}
+
+TEST_P(ModelConformance, CloneIsIndependentAndEqual) {
+  const auto model = Make(Ur10Geometry());
+  const std::unique_ptr<KinematicModel> copy = model->Clone();
+  EXPECT_EQ(copy->Name(), model->Name());
+  const Eigen::VectorXd q = Eigen::VectorXd::LinSpaced(6, -1.0, 1.0);
+  EXPECT_EQ(copy->Position(copy->NominalParameters(), q),
+            model->Position(model->NominalParameters(), q));
+}
+
+TEST_P(ModelConformance, SizeMismatchIsAClearError) {
+  const auto model = Make(Ur10Geometry());
+  EXPECT_THROW(model->Position(Eigen::VectorXd::Zero(3), Eigen::VectorXd::Zero(6)),
+               std::invalid_argument);
+  EXPECT_THROW(model->Position(model->NominalParameters(), Eigen::VectorXd::Zero(5)),
+               std::invalid_argument);
+  EXPECT_THROW(model->Positions(model->NominalParameters(), Eigen::MatrixXd::Zero(4, 7)),
+               std::invalid_argument);
+}
+
+INSTANTIATE_TEST_SUITE_P(AllModels, ModelConformance,
+                         ::testing::ValuesIn(KinematicModelNames()),
+                         [](const ::testing::TestParamInfo<std::string>& info) {
+                           return info.param;
+                         });
+
+TEST(McpcModel, Ur10PresetReproducesTheDataSetNominalColumns) {
+  const PoseDataset data = Ur10Data();
+  const auto model = CreateKinematicModel("mcpc", Ur10Geometry());
+  const Eigen::MatrixXd nominal = model->Positions(model->NominalParameters(), data.q);
+  EXPECT_LE((nominal - *data.nominal).cwiseAbs().maxCoeff(), 1e-6);
+}
+
+TEST(ModelFactory, UnknownNameListsTheValidOnes) {
+  try {
+    CreateKinematicModel("hayati", Ur10Geometry());
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    for (const std::string& name : KinematicModelNames()) {
+      EXPECT_NE(what.find(name), std::string::npos) << what;
+    }
+  }
+}
+
+TEST(ModelFactory, InvalidGeometryIsRejected) {
+  RobotGeometry g = Ur10Geometry();
+  g.d.pop_back();
+  EXPECT_THROW(CreateKinematicModel("dh", g), InputError);
+  g = Ur10Geometry();
+  g.a[2] = NAN;
+  EXPECT_THROW(CreateKinematicModel("poe", g), InputError);
+}
+
+}  // namespace
+}  // namespace idcal
