@@ -92,7 +92,7 @@ int RunCompare(const std::vector<std::string>& args, std::ostream& out) {
   std::vector<ModelComparison> results;
   std::ostringstream splits_csv;
   splits_csv << "model,split,train_n,test_n,test_mean_mm,test_max_mm,test_rms_mm,"
-                "nominal_test_mean_mm,iterations,usable\n";
+                "nominal_test_mean_mm,iterations,usable,test_ids\n";
   for (const auto& model : models) {
     ModelComparison r;
     r.model = model->Name();
@@ -112,13 +112,15 @@ int RunCompare(const std::vector<std::string>& args, std::ostream& out) {
           model->Positions(model->NominalParameters(), test.q), test.measured));
       r.iterations.push_back(fit.iterations);
       r.usable.push_back(fit.usable);
+      std::string test_ids;
+      for (long long id : test.ids) test_ids += (test_ids.empty() ? "" : " ") + std::to_string(id);
       char row[256];
-      std::snprintf(row, sizeof(row), "%s,%zu,%d,%d,%.9g,%.9g,%.9g,%.9g,%d,%s\n", r.model.c_str(),
+      std::snprintf(row, sizeof(row), "%s,%zu,%d,%d,%.9g,%.9g,%.9g,%.9g,%d,%s,", r.model.c_str(),
                     s, train.NumPoses(), test.NumPoses(), r.held_out.back().mean_mm,
                     r.held_out.back().max_mm, r.held_out.back().rms_mm,
                     r.nominal_held_out.back().mean_mm, fit.iterations,
                     fit.usable ? "true" : "false");
-      splits_csv << row;
+      splits_csv << row << test_ids << "\n";
     }
     results.push_back(std::move(r));
   }
