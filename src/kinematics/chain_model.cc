@@ -1,7 +1,6 @@
 #include "chain_model.h"
 
 #include <algorithm>
-#include <numeric>
 #include <stdexcept>
 
 #include "idcal/core/error.h"
@@ -32,26 +31,31 @@ int ChainModelBase::AddBaseParameters() {
   return first;
 }
 
-int ChainModelBase::AddToolParameters(const std::string& prefix, const Eigen::Vector3d& nominal) {
-  const int first = AddParameter(prefix + "_x", ParameterUnit::kMillimetre, nominal(0));
+void ChainModelBase::BeginLinks(int link_size) {
+  first_link_ = NumParameters();
+  link_size_ = link_size;
+}
+
+void ChainModelBase::AddToolParameters(const std::string& prefix, const Eigen::Vector3d& nominal) {
+  tool_ = AddParameter(prefix + "_x", ParameterUnit::kMillimetre, nominal(0));
   AddParameter(prefix + "_y", ParameterUnit::kMillimetre, nominal(1));
   AddParameter(prefix + "_z", ParameterUnit::kMillimetre, nominal(2));
-  return first;
 }
 
-void ChainModelBase::SetPriority(std::vector<int> priority) {
+void ChainModelBase::SetToolLinksBasePriority(const std::vector<int>& order_in_link) {
+  std::vector<int> priority = {tool_, tool_ + 1, tool_ + 2};
+  for (int i = 0; i < num_joints_; ++i) {
+    for (int k : order_in_link) priority.push_back(first_link_ + i * link_size_ + k);
+  }
+  for (int k = 0; k < first_link_; ++k) priority.push_back(k);
   std::vector<int> sorted = priority;
   std::sort(sorted.begin(), sorted.end());
-  if (sorted != Range(0, NumParameters())) {
-    throw std::logic_error("model '" + name_ + "': identification priority is not a permutation");
+  for (int k = 0; k < static_cast<int>(sorted.size()); ++k) {
+    if (sorted[k] != k || static_cast<int>(sorted.size()) != NumParameters()) {
+      throw std::logic_error("model '" + name_ + "': identification priority is not a permutation");
+    }
   }
   priority_ = std::move(priority);
-}
-
-std::vector<int> ChainModelBase::Range(int begin, int end) {
-  std::vector<int> out(std::max(0, end - begin));
-  std::iota(out.begin(), out.end(), begin);
-  return out;
 }
 
 }  // namespace internal

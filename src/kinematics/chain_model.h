@@ -42,12 +42,24 @@ class ChainModelBase : public KinematicModel {
   // Appends the six base-correction parameters base_tx, base_ty, base_tz [mm],
   // base_rx, base_ry, base_rz [rad]; returns the index of base_tx.
   int AddBaseParameters();
-  // Appends tool_x, tool_y, tool_z [mm] with the given nominal; returns the index of tool_x.
-  int AddToolParameters(const std::string& prefix, const Eigen::Vector3d& nominal);
-  // Sets the identification priority (must be a permutation of all parameter indices).
-  void SetPriority(std::vector<int> priority);
-  // Index lists for building priorities.
-  static std::vector<int> Range(int begin, int end);
+  // Marks the start of the per-joint blocks, each `link_size` parameters long.
+  void BeginLinks(int link_size);
+  // Appends PREFIX_x, PREFIX_y, PREFIX_z [mm] (the tool point) with the given nominal.
+  void AddToolParameters(const std::string& prefix, const Eigen::Vector3d& nominal);
+  // The priority every chain model uses: the tool point first (the target's mount is what is
+  // least known), then joint by joint the link parameters in `order_in_link` (offsets within a
+  // block), the base correction last (the first links duplicate most of it).
+  void SetToolLinksBasePriority(const std::vector<int>& order_in_link);
+
+  // Parameters of joint i (0-based) and the tool point, read from the full vector.
+  template <typename T>
+  const T* Link(const T* p, int i) const {
+    return p + first_link_ + i * link_size_;
+  }
+  template <typename T>
+  Vec3<T> ToolPoint(const T* p) const {
+    return Vec3<T>(p[tool_], p[tool_ + 1], p[tool_ + 2]);
+  }
 
   // Base correction  base_T_robot = Trans(tx, ty, tz) * Rz(rz) * Ry(ry) * Rx(rx),
   // read from params[offset .. offset + 5].
@@ -63,6 +75,9 @@ class ChainModelBase : public KinematicModel {
   std::vector<ParameterInfo> params_;
   Eigen::VectorXd nominal_;
   std::vector<int> priority_;
+  int first_link_ = 0;
+  int link_size_ = 0;
+  int tool_ = 0;
 };
 
 template <class Derived>

@@ -14,7 +14,7 @@ class CpcModel final : public internal::ChainModel<CpcModel> {
  public:
   explicit CpcModel(const RobotGeometry& g) : ChainModel("cpc", g) {
     AddBaseParameters();
-    first_link_ = NumParameters();
+    BeginLinks(7);
     // DH link Rz(q+theta) Tz(d) Tx(a) Rx(alpha) = Rz(q+theta) Rx(alpha) Trans(a, d sin, d cos),
     // and R(b) = Rx(alpha) exactly for b = (0, -sin alpha, cos alpha).
     for (int i = 0; i < g.NumJoints(); ++i) {
@@ -28,25 +28,17 @@ class CpcModel final : public internal::ChainModel<CpcModel> {
       AddParameter("l" + j + "y", ParameterUnit::kMillimetre, g.d[i] * s);
       AddParameter("l" + j + "z", ParameterUnit::kMillimetre, g.d[i] * c);
     }
-    tool_ = AddToolParameters("tool", g.tool_point);
-    // The tool point first; per link the axis direction and translation before the offset,
-    // which is the most often redundant; the base correction last.
-    std::vector<int> priority = Range(tool_, tool_ + 3);
-    for (int i = 0; i < g.NumJoints(); ++i) {
-      const int link = first_link_ + 7 * i;
-      for (int k = 1; k < 7; ++k) priority.push_back(link + k);
-      priority.push_back(link);
-    }
-    for (int k : Range(0, first_link_)) priority.push_back(k);
-    SetPriority(priority);
+    AddToolParameters("tool", g.tool_point);
+    // Per link the axis direction and translation before the offset, the most often redundant.
+    SetToolLinksBasePriority({1, 2, 3, 4, 5, 6, 0});
   }
 
   template <typename T>
   Vec3<T> PositionT(const T* p, const double* q) const {
     using std::sqrt;
     Rigid<T> x = BaseTransform(p);
-    const T* link = p + first_link_;
-    for (int i = 0; i < NumJoints(); ++i, link += 7) {
+    for (int i = 0; i < NumJoints(); ++i) {
+      const T* link = Link(p, i);
       Vec3<T> b(link[1], link[2], link[3]);
       b /= sqrt(b.squaredNorm());
       const T k = T(1) / (T(1) + b(2));
@@ -57,12 +49,8 @@ class CpcModel final : public internal::ChainModel<CpcModel> {
       x = x * internal::RotZ(T(q[i]) + link[0]) * rb *
           internal::Translation(link[4], link[5], link[6]);
     }
-    return x.Apply(Vec3<T>(p[tool_], p[tool_ + 1], p[tool_ + 2]));
+    return x.Apply(ToolPoint(p));
   }
-
- private:
-  int first_link_ = 0;
-  int tool_ = 0;
 };
 
 }  // namespace

@@ -12,7 +12,7 @@ class DhModel final : public internal::ChainModel<DhModel> {
  public:
   explicit DhModel(const RobotGeometry& g) : ChainModel("dh", g) {
     AddBaseParameters();
-    first_link_ = NumParameters();
+    BeginLinks(4);
     for (int i = 0; i < g.NumJoints(); ++i) {
       const std::string j = std::to_string(i + 1);
       AddParameter("theta" + j, ParameterUnit::kRadian, g.theta_offset[i]);
@@ -20,29 +20,20 @@ class DhModel final : public internal::ChainModel<DhModel> {
       AddParameter("a" + j, ParameterUnit::kMillimetre, g.a[i]);
       AddParameter("alpha" + j, ParameterUnit::kRadian, g.alpha[i]);
     }
-    tool_ = AddToolParameters("tool", g.tool_point);
-    // The tool point first (the target's mount is what is least known), then the links; the
-    // base correction last (it duplicates theta1 and d1).
-    std::vector<int> priority = Range(tool_, tool_ + 3);
-    for (int k : Range(first_link_, tool_)) priority.push_back(k);
-    for (int k : Range(0, first_link_)) priority.push_back(k);
-    SetPriority(priority);
+    AddToolParameters("tool", g.tool_point);
+    SetToolLinksBasePriority({0, 1, 2, 3});
   }
 
   template <typename T>
   Vec3<T> PositionT(const T* p, const double* q) const {
     Rigid<T> x = BaseTransform(p);
-    const T* link = p + first_link_;
-    for (int i = 0; i < NumJoints(); ++i, link += 4) {
+    for (int i = 0; i < NumJoints(); ++i) {
+      const T* link = Link(p, i);
       x = x * internal::RotZ(T(q[i]) + link[0]) * internal::Translation(link[2], T(0), link[1]) *
           internal::RotX(link[3]);
     }
-    return x.Apply(Vec3<T>(p[tool_], p[tool_ + 1], p[tool_ + 2]));
+    return x.Apply(ToolPoint(p));
   }
-
- private:
-  int first_link_ = 0;
-  int tool_ = 0;
 };
 
 }  // namespace

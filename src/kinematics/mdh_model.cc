@@ -17,7 +17,7 @@ class MdhModel final : public internal::ChainModel<MdhModel> {
  public:
   explicit MdhModel(const RobotGeometry& g) : ChainModel("mdh", g) {
     AddBaseParameters();
-    first_link_ = NumParameters();
+    BeginLinks(4);
     const int n = g.NumJoints();
     double carried_d = 0.0;  // d moved from a parallel link to the next one
     for (int i = 0; i < n; ++i) {
@@ -35,19 +35,15 @@ class MdhModel final : public internal::ChainModel<MdhModel> {
       AddParameter("a" + j, ParameterUnit::kMillimetre, g.a[i]);
       AddParameter("alpha" + j, ParameterUnit::kRadian, g.alpha[i]);
     }
-    tool_ = AddToolParameters("tool", g.tool_point);
-    // Tool point, links, base (as in the DH model).
-    std::vector<int> priority = Range(tool_, tool_ + 3);
-    for (int k : Range(first_link_, tool_)) priority.push_back(k);
-    for (int k : Range(0, first_link_)) priority.push_back(k);
-    SetPriority(priority);
+    AddToolParameters("tool", g.tool_point);
+    SetToolLinksBasePriority({0, 1, 2, 3});
   }
 
   template <typename T>
   Vec3<T> PositionT(const T* p, const double* q) const {
     Rigid<T> x = BaseTransform(p);
-    const T* link = p + first_link_;
-    for (int i = 0; i < NumJoints(); ++i, link += 4) {
+    for (int i = 0; i < NumJoints(); ++i) {
+      const T* link = Link(p, i);
       if (parallel_[i]) {
         x = x * internal::RotZ(T(q[i]) + link[0]) * internal::Translation(link[2], T(0), T(0)) *
             internal::RotX(link[3]) * internal::RotY(link[1]);
@@ -56,13 +52,11 @@ class MdhModel final : public internal::ChainModel<MdhModel> {
             internal::Translation(link[2], T(0), link[1]) * internal::RotX(link[3]);
       }
     }
-    return x.Apply(Vec3<T>(p[tool_], p[tool_ + 1], p[tool_ + 2]));
+    return x.Apply(ToolPoint(p));
   }
 
  private:
   std::vector<bool> parallel_;
-  int first_link_ = 0;
-  int tool_ = 0;
 };
 
 }  // namespace

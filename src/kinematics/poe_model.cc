@@ -12,7 +12,7 @@ class PoeModel final : public internal::ChainModel<PoeModel> {
  public:
   explicit PoeModel(const RobotGeometry& g) : ChainModel("poe", g) {
     AddBaseParameters();
-    first_joint_ = NumParameters();
+    BeginLinks(6);
     // Walk the DH chain at q = 0: joint i turns about the z axis of frame i-1.
     Rigid<double> frame;
     for (int i = 0; i < g.NumJoints(); ++i) {
@@ -28,31 +28,23 @@ class PoeModel final : public internal::ChainModel<PoeModel> {
       frame = frame * internal::RotZ(g.theta_offset[i]) * internal::Translation(g.a[i], 0.0, g.d[i]) *
               internal::RotX(g.alpha[i]);
     }
-    p0_ = AddToolParameters("p0", frame.Apply(g.tool_point));
-    // p0, then the twists; the base correction (fully redundant here) last.
-    std::vector<int> priority = Range(p0_, p0_ + 3);
-    for (int k : Range(first_joint_, p0_)) priority.push_back(k);
-    for (int k : Range(0, first_joint_)) priority.push_back(k);
-    SetPriority(priority);
+    AddToolParameters("p0", frame.Apply(g.tool_point));
+    SetToolLinksBasePriority({0, 1, 2, 3, 4, 5});
   }
 
   template <typename T>
   Vec3<T> PositionT(const T* p, const double* q) const {
     using std::sqrt;
     Rigid<T> x = BaseTransform(p);
-    const T* joint = p + first_joint_;
-    for (int i = 0; i < NumJoints(); ++i, joint += 6) {
+    for (int i = 0; i < NumJoints(); ++i) {
+      const T* joint = Link(p, i);
       Vec3<T> w(joint[0], joint[1], joint[2]);
       w /= sqrt(w.squaredNorm());
       const Vec3<T> r(joint[3], joint[4], joint[5]);
       x = x * internal::RotationAboutLine(w, r, T(q[i]));
     }
-    return x.Apply(Vec3<T>(p[p0_], p[p0_ + 1], p[p0_ + 2]));
+    return x.Apply(ToolPoint(p));
   }
-
- private:
-  int first_joint_ = 0;
-  int p0_ = 0;
 };
 
 }  // namespace
