@@ -5,6 +5,7 @@ add_library(idcal_core
   core/run_directory.cc
   core/random.cc
   core/error_stats.cc
+  core/params.cc
   data/dataset.cc
   data/csv_reader.cc
   data/split.cc
@@ -37,6 +38,24 @@ add_library(idcal_calibration
 )
 add_library(idcal::calibration ALIAS idcal_calibration)
 target_link_libraries(idcal_calibration PUBLIC idcal::kinematics PRIVATE idcal_warnings)
+
+# idcal::diffusion -- information-diffusion data enhancement (membership functions, skew rules).
+add_library(idcal_diffusion
+  diffusion/membership_function.cc
+  diffusion/skew_rule.cc
+  diffusion/diffusion_enhancer.cc
+)
+add_library(idcal::diffusion ALIAS idcal_diffusion)
+target_link_libraries(idcal_diffusion PUBLIC idcal::core PRIVATE idcal_warnings)
+
+# idcal::regression -- the residual learners behind one interface, pipelines and metrics.
+add_library(idcal_regression
+  regression/regressor.cc
+  regression/pipeline.cc
+  regression/metrics.cc
+)
+add_library(idcal::regression ALIAS idcal_regression)
+target_link_libraries(idcal_regression PUBLIC idcal::core PRIVATE idcal_warnings)
 
 # The command-line front end: a library (so tests can drive it) and the `idcal` executable.
 add_library(idcal_cli

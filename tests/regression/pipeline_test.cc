@@ -1,0 +1,111 @@
+#include "idcal/regression/pipeline.h"
+
+#include <gtest/gtest.h>
+
+namespace idcal {
+namespace {
+
+// A tiny single-output learner for testing wrappers: predicts the weighted mean of y plus
+// slope * x0, where slope is the weighted least-squares slope on column 0; records what it saw.
+class MeanSlope final : public SingleOutputRegressor {
+ public:
+  std::string Name() const override { return "mean_slope"; }
+  std::unique_ptr<Regressor> Clone() const override { return std::make_unique<MeanSlope>(); }
+  Eigen::MatrixXd seen_x;
+
+ protected:
+  void Fit(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, const Eigen::VectorXd& w) override {
+    seen_x = X;
+    const double sw = w.sum();
+    x_mean_ = w.dot(X.col(0)) / sw;
+    y_mean_ = w.dot(y) / sw;
+    const Eigen::ArrayXd dx = X.col(0).array() - x_mean_;
+    const Eigen::ArrayXd dy = y.array() - y_mean_;
+    const double sxx = (w.array() * dx * dx).sum();
+    slope_ = sxx > 0 ? (w.array() * dx * dy).sum() / sxx : 0.0;
+  }
+  Eigen::VectorXd PredictColumn(const Eigen::MatrixXd& X) const override {
+    return (y_mean_ + slope_ * (X.col(0).array() - x_mean_)).matrix();
+  }
+
+ private:
+  double x_mean_ = 0, y_mean_ = 0, slope_ = 0;
+};
+
+TEST(PerAxisRegressor, TrainsOneCopyPerColumn) {
+  Eigen::MatrixXd X(4, 1), Y(4, 2);
+  X << 0, 1, 2, 3;
+  Y << 1, 10, 3, 10, 5, 10, 7, 10;  // y0 = 1 + 2x, y1 = 10
+  PerAxisRegressor model(std::make_unique<MeanSlope>());
+  EXPECT_FALSE(model.IsTrained());
+  model.Train(X, Y);
+  EXPECT_EQ(model.NumOutputs(), 2);
+  EXPECT_EQ(model.Name(), "per_axis(mean_slope)");
+  Eigen::MatrixXd Xn(1, 1);
+  Xn << 10;
+  const Eigen::MatrixXd p = model.Predict(Xn);
+  EXPECT_DOUBLE_EQ(p(0, 0), 21.0);
+  EXPECT_DOUBLE_EQ(p(0, 1), 10.0);
+  EXPECT_THROW(model.Predict(Eigen::MatrixXd::Zero(1, 2)), std::invalid_argument);
+  EXPECT_FALSE(model.Clone()->IsTrained());
+  EXPECT_THROW(model.PredictVariance(Xn), std::logic_error);
+}
+
+TEST(StandardizedRegressor, ScalesInputsWithPopulationStd) {
+  Eigen::MatrixXd X(4, 2), Y(4, 1);
+  X << 0, 5, 2, 5, 4, 5, 6, 5;  // column 1 constant: centred, not scaled
+  Y << 1, 2, 3, 4;
+  auto inner = std::make_unique<MeanSlope>();
+  MeanSlope* raw = inner.get();
+  StandardizedRegressor model(std::move(inner), /*scale_targets=*/true);
+  model.Train(X, Y);
+  EXPECT_DOUBLE_EQ(model.input_mean()(0), 3.0);
+  EXPECT_DOUBLE_EQ(model.input_scale()(0), std::sqrt(5.0));  // population std of 0,2,4,6
+  EXPECT_DOUBLE_EQ(model.input_scale()(1), 1.0);
+  EXPECT_NEAR(raw->seen_x.col(0).mean(), 0.0, 1e-15);
+  EXPECT_NEAR(raw->seen_x.col(1).cwiseAbs().maxCoeff(), 0.0, 1e-15);
+  // The linear relation survives the round trip: y = 1 + x / 2.
+  Eigen::MatrixXd Xn(1, 2);
+  Xn << 10, 5;
+  EXPECT_NEAR(model.Predict(Xn)(0, 0), 6.0, 1e-12);
+}
+
+TEST(StandardizedRegressor, WeightedMeans) {
+  Eigen::RowVectorXd mean, scale;
+  Eigen::MatrixXd X(3, 1);
+  X << 0, 1, 2;
+  Eigen::VectorXd w(3);
+  w << 1, 1, 2;
+  ColumnMeanAndScale(X, w, &mean, &scale);
+  EXPECT_DOUBLE_EQ(mean(0), 5.0 / 4.0);
+  // Same as duplicating the last row.
+  Eigen::MatrixXd Xd(4, 1);
+  Xd << 0, 1, 2, 2;
+  Eigen::RowVectorXd mean_d, scale_d;
+  ColumnMeanAndScale(Xd, Eigen::VectorXd(), &mean_d, &scale_d);
+  EXPECT_DOUBLE_EQ(scale(0), scale_d(0));
+}
+
+TEST(SingleOutputRegressor, ChecksShapes) {
+  MeanSlope model;
+  EXPECT_THROW(model.Predict(Eigen::MatrixXd::Zero(1, 1)), std::logic_error);
+  EXPECT_THROW(model.Train(Eigen::MatrixXd::Zero(3, 1), Eigen::MatrixXd::Zero(2, 1)),
+               std::invalid_argument);
+  EXPECT_THROW(model.Train(Eigen::MatrixXd::Zero(3, 1), Eigen::MatrixXd::Zero(3, 2)),
+               std::invalid_argument);
+  EXPECT_THROW(model.Train(Eigen::MatrixXd::Zero(3, 1), Eigen::MatrixXd::Zero(3, 1),
+                           Eigen::VectorXd::Ones(2)),
+               std::invalid_argument);
+  EXPECT_THROW(model.Train(Eigen::MatrixXd::Zero(3, 1), Eigen::MatrixXd::Zero(3, 1),
+                           -Eigen::VectorXd::Ones(3)),
+               std::invalid_argument);
+  Eigen::MatrixXd bad = Eigen::MatrixXd::Zero(3, 1);
+  bad(1, 0) = NAN;
+  EXPECT_THROW(model.Train(bad, Eigen::MatrixXd::Zero(3, 1)), std::invalid_argument);
+  model.Train(Eigen::MatrixXd::Zero(3, 1), Eigen::MatrixXd::Ones(3, 1));
+  EXPECT_TRUE(model.IsTrained());
+  EXPECT_EQ(model.NumInputs(), 1);
+}
+
+}  // namespace
+}  // namespace idcal
