@@ -6,6 +6,8 @@ add_library(idcal_core
   core/random.cc
   core/error_stats.cc
   core/params.cc
+  core/parallel.cc
+  core/statistics.cc
   data/dataset.cc
   data/csv_reader.cc
   data/split.cc
@@ -13,7 +15,8 @@ add_library(idcal_core
 add_library(idcal::core ALIAS idcal_core)
 target_include_directories(idcal_core PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
-target_link_libraries(idcal_core PUBLIC Eigen3::Eigen PRIVATE idcal_warnings)
+find_package(Threads REQUIRED)
+target_link_libraries(idcal_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE idcal_warnings)
 
 # idcal::kinematics -- kinematic error models (one file each), robot presets, synthetic robots.
 add_library(idcal_kinematics

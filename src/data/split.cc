@@ -1,10 +1,12 @@
 #include "idcal/data/split.h"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 #include <utility>
 
+#include "idcal/core/error.h"
 #include "idcal/core/random.h"
 
 namespace idcal {
@@ -30,6 +32,104 @@ std::vector<TrainTestSplit> RandomSplits(int num_rows, int train_size, int repea
     splits.push_back(std::move(split));
   }
   return splits;
+}
+
+namespace {
+
+// The k test folds of `order` (sklearn's sizes), each with the complementary training rows.
+void AppendFolds(const std::vector<int>& order, int k, std::vector<TrainTestSplit>* splits) {
+  const int n = static_cast<int>(order.size());
+  int start = 0;
+  for (int f = 0; f < k; ++f) {
+    const int size = n / k + (f < n % k ? 1 : 0);
+    TrainTestSplit split;
+    split.test.assign(order.begin() + start, order.begin() + start + size);
+    split.train.assign(order.begin(), order.begin() + start);
+    split.train.insert(split.train.end(), order.begin() + start + size, order.end());
+    std::sort(split.train.begin(), split.train.end());
+    std::sort(split.test.begin(), split.test.end());
+    splits->push_back(std::move(split));
+    start += size;
+  }
+}
+
+void CheckFolds(int num_rows, int k) {
+  if (k < 2 || k > num_rows) {
+    throw std::invalid_argument("k-fold: k = " + std::to_string(k) + " must be in [2, " +
+                                std::to_string(num_rows) + "]");
+  }
+}
+
+std::vector<int> Identity(int n) {
+  std::vector<int> order(n);
+  for (int i = 0; i < n; ++i) order[i] = i;
+  return order;
+}
+
+}  // namespace
+
+std::vector<TrainTestSplit> KFoldSplits(int num_rows, int k, bool shuffle, uint64_t seed) {
+  CheckFolds(num_rows, k);
+  std::vector<TrainTestSplit> splits;
+  AppendFolds(shuffle ? Rng(seed).Permutation(num_rows) : Identity(num_rows), k, &splits);
+  return splits;
+}
+
+std::vector<TrainTestSplit> RepeatedKFoldSplits(int num_rows, int k, int repeats, uint64_t seed) {
+  CheckFolds(num_rows, k);
+  if (repeats < 1) throw std::invalid_argument("repeated k-fold: repeats must be >= 1");
+  Rng rng(seed);
+  std::vector<TrainTestSplit> splits;
+  for (int r = 0; r < repeats; ++r) AppendFolds(rng.Permutation(num_rows), k, &splits);
+  return splits;
+}
+
+std::vector<TrainTestSplit> LeaveOneOutSplits(int num_rows) {
+  if (num_rows < 2) throw std::invalid_argument("leave-one-out needs at least 2 rows");
+  std::vector<TrainTestSplit> splits;
+  AppendFolds(Identity(num_rows), num_rows, &splits);
+  return splits;
+}
+
+TrainTestSplit HoldoutSplit(int num_train, int num_test) {
+  if (num_train < 1 || num_test < 1) {
+    throw std::invalid_argument("holdout needs at least one training and one test row");
+  }
+  TrainTestSplit split;
+  split.train = Identity(num_train);
+  for (int i = 0; i < num_test; ++i) split.test.push_back(num_train + i);
+  return split;
+}
+
+std::vector<std::string> SplitKindNames() {
+  return {"repeated_random", "kfold", "repeated_kfold", "loo", "holdout"};
+}
+
+std::vector<TrainTestSplit> MakeSplits(const SplitOptions& options, int num_rows,
+                                       int num_holdout_test) {
+  const std::string& kind = options.kind;
+  try {
+    if (kind == "repeated_random") {
+      int train = options.train_size;
+      if (train == 0) {
+        if (!(options.train_fraction > 0 && options.train_fraction < 1)) {
+          throw InputError("split: train_fraction must be in (0, 1)");
+        }
+        train = static_cast<int>(std::lround(options.train_fraction * num_rows));
+      }
+      return RandomSplits(num_rows, train, options.repeats, options.seed);
+    }
+    if (kind == "kfold") return KFoldSplits(num_rows, options.folds, options.shuffle, options.seed);
+    if (kind == "repeated_kfold") {
+      return RepeatedKFoldSplits(num_rows, options.folds, options.repeats, options.seed);
+    }
+    if (kind == "loo") return LeaveOneOutSplits(num_rows);
+    if (kind == "holdout") return {HoldoutSplit(num_rows - num_holdout_test, num_holdout_test)};
+  } catch (const std::invalid_argument& e) {
+    throw InputError("split '" + kind + "' of " + std::to_string(num_rows) + " rows: " + e.what());
+  }
+  throw InputError("unknown split kind '" + kind +
+                   "' (valid: repeated_random, kfold, repeated_kfold, loo, holdout)");
 }
 
 }  // namespace idcal

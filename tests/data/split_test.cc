@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "idcal/core/error.h"
 #include "idcal/core/random.h"
 
 namespace idcal {
@@ -65,6 +66,77 @@ TEST(RandomSplitsTest, InvalidArgumentsThrow) {
   EXPECT_THROW(RandomSplits(10, 5, 0, 1), std::invalid_argument);
   EXPECT_THROW(RandomSplits(1, 1, 1, 1), std::invalid_argument);
   EXPECT_EQ(RandomSplits(2, 1, 1, 1)[0].test.size(), 1u);
+}
+
+}  // namespace
+}  // namespace idcal
+
+namespace idcal {
+namespace {
+
+void ExpectPartition(const TrainTestSplit& split, int n) {
+  std::vector<int> all = split.train;
+  all.insert(all.end(), split.test.begin(), split.test.end());
+  std::sort(all.begin(), all.end());
+  ASSERT_EQ(static_cast<int>(all.size()), n);
+  for (int i = 0; i < n; ++i) EXPECT_EQ(all[i], i);
+}
+
+TEST(KFoldSplits, FoldSizesFollowScikitLearn) {
+  const std::vector<TrainTestSplit> splits = KFoldSplits(11, 3, false, 0);
+  ASSERT_EQ(splits.size(), 3u);
+  EXPECT_EQ(splits[0].test, (std::vector<int>{0, 1, 2, 3}));
+  EXPECT_EQ(splits[1].test, (std::vector<int>{4, 5, 6, 7}));
+  EXPECT_EQ(splits[2].test, (std::vector<int>{8, 9, 10}));
+  for (const auto& s : splits) ExpectPartition(s, 11);
+  // Every row is tested exactly once.
+  std::vector<int> tested(11, 0);
+  for (const auto& s : KFoldSplits(11, 3, true, 5)) {
+    ExpectPartition(s, 11);
+    for (int r : s.test) ++tested[r];
+  }
+  for (int count : tested) EXPECT_EQ(count, 1);
+  EXPECT_THROW(KFoldSplits(5, 1, false, 0), std::invalid_argument);
+  EXPECT_THROW(KFoldSplits(5, 6, false, 0), std::invalid_argument);
+}
+
+TEST(RepeatedKFoldSplits, DifferentPartitionsPerRepeatAndDeterministic) {
+  const auto a = RepeatedKFoldSplits(20, 5, 3, 9);
+  const auto b = RepeatedKFoldSplits(20, 5, 3, 9);
+  ASSERT_EQ(a.size(), 15u);
+  for (size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i].test, b[i].test);
+  EXPECT_NE(a[0].test, a[5].test);
+}
+
+TEST(LeaveOneOutAndHoldout, Shapes) {
+  const auto loo = LeaveOneOutSplits(4);
+  ASSERT_EQ(loo.size(), 4u);
+  EXPECT_EQ(loo[2].test, std::vector<int>{2});
+  EXPECT_EQ(loo[2].train, (std::vector<int>{0, 1, 3}));
+  const TrainTestSplit h = HoldoutSplit(3, 2);
+  EXPECT_EQ(h.train, (std::vector<int>{0, 1, 2}));
+  EXPECT_EQ(h.test, (std::vector<int>{3, 4}));
+}
+
+TEST(MakeSplits, ByNameWithClearErrors) {
+  SplitOptions options;
+  options.kind = "repeated_random";
+  options.train_size = 42;
+  options.repeats = 30;
+  EXPECT_EQ(MakeSplits(options, 60).size(), 30u);
+  EXPECT_EQ(MakeSplits(options, 60)[0].train.size(), 42u);
+  options.train_size = 0;
+  options.train_fraction = 0.7;
+  EXPECT_EQ(MakeSplits(options, 60)[0].train.size(), 42u);
+  options.kind = "kfold";
+  EXPECT_EQ(MakeSplits(options, 60).size(), 5u);
+  options.kind = "holdout";
+  EXPECT_EQ(MakeSplits(options, 60, 18)[0].test.size(), 18u);
+  options.kind = "bootstrap";
+  EXPECT_THROW(MakeSplits(options, 60), InputError);
+  options.kind = "kfold";
+  options.folds = 100;
+  EXPECT_THROW(MakeSplits(options, 60), InputError);
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #define IDCAL_DATA_SPLIT_H_
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace idcal {
@@ -16,6 +17,39 @@ struct TrainTestSplit {
 // gives train_size training rows (its first entries) and the rest for testing. Throws
 // std::invalid_argument unless 0 < train_size < num_rows and repeats >= 1.
 std::vector<TrainTestSplit> RandomSplits(int num_rows, int train_size, int repeats, uint64_t seed);
+
+// k folds of rows 0..num_rows-1 as scikit-learn's KFold: the first num_rows % k folds have one row
+// more; with `shuffle` the rows are permuted by Rng(seed) first. Split f tests fold f and trains on
+// the rest. Throws std::invalid_argument unless 2 <= k <= num_rows.
+std::vector<TrainTestSplit> KFoldSplits(int num_rows, int k, bool shuffle, uint64_t seed);
+
+// `repeats` shuffled k-fold partitions, from one Rng(seed) advanced between repeats.
+std::vector<TrainTestSplit> RepeatedKFoldSplits(int num_rows, int k, int repeats, uint64_t seed);
+
+// num_rows splits, each testing one row.
+std::vector<TrainTestSplit> LeaveOneOutSplits(int num_rows);
+
+// One split of a concatenated [train file | test file] data set.
+TrainTestSplit HoldoutSplit(int num_train, int num_test);
+
+// A protocol's splits by name, as the configs name them.
+struct SplitOptions {
+  // "repeated_random" | "kfold" | "repeated_kfold" | "loo" | "holdout".
+  std::string kind = "repeated_random";
+  // repeated_random: training rows per split; 0 = use train_fraction.
+  int train_size = 0;
+  double train_fraction = 0.7;
+  // repeated_random, repeated_kfold.
+  int repeats = 30;
+  // kfold, repeated_kfold.
+  int folds = 5;
+  bool shuffle = true;
+  uint64_t seed = 0;
+};
+std::vector<std::string> SplitKindNames();
+// Throws InputError naming the offending option. `holdout` needs the test part's size.
+std::vector<TrainTestSplit> MakeSplits(const SplitOptions& options, int num_rows,
+                                       int num_holdout_test = 0);
 
 }  // namespace idcal
 
