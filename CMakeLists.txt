@@ -15,6 +15,7 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Ceres REQUIRED)
+find_package(NLopt REQUIRED)
 
 # Warnings and options shared by every idcal target (linked PRIVATE).
 add_library(idcal_warnings INTERFACE)

@@ -60,6 +60,16 @@ add_library(idcal_regression
 add_library(idcal::regression ALIAS idcal_regression)
 target_link_libraries(idcal_regression PUBLIC idcal::core PRIVATE idcal_warnings)
 
+# idcal::tuning -- search spaces, grid search and NLopt tuning (the only NLopt user besides the
+# MLP and GPR learners).
+add_library(idcal_tuning
+  tuning/search_space.cc
+  tuning/grid_search.cc
+  tuning/nlopt_tuner.cc
+)
+add_library(idcal::tuning ALIAS idcal_tuning)
+target_link_libraries(idcal_tuning PUBLIC idcal::core PRIVATE NLopt::nlopt idcal_warnings)
+
 # The command-line front end: a library (so tests can drive it) and the `idcal` executable.
 add_library(idcal_cli
   cli/flags.cc
