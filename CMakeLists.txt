@@ -16,6 +16,12 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Ceres REQUIRED)
 find_package(NLopt REQUIRED)
+# Debian's xgboost-config.cmake includes a targets file the package does not ship, so the C API
+# library and libsvm (which has no CMake package) are found directly.
+find_library(IDCAL_XGBOOST_LIBRARY xgboost REQUIRED)
+find_path(IDCAL_XGBOOST_INCLUDE_DIR xgboost/c_api.h REQUIRED)
+find_library(IDCAL_SVM_LIBRARY svm REQUIRED)
+find_path(IDCAL_SVM_INCLUDE_DIR libsvm/svm.h REQUIRED)
 
 # Warnings and options shared by every idcal target (linked PRIVATE).
 add_library(idcal_warnings INTERFACE)

@@ -52,13 +52,29 @@ add_library(idcal::diffusion ALIAS idcal_diffusion)
 target_link_libraries(idcal_diffusion PUBLIC idcal::core PRIVATE idcal_warnings)
 
 # idcal::regression -- the residual learners behind one interface, pipelines and metrics.
+# xgboost_regressor.cc and svr_regressor.cc are the only files that see XGBoost and libsvm;
+# mlp_regressor.cc and gpr_regressor.cc use NLopt.
 add_library(idcal_regression
   regression/regressor.cc
   regression/pipeline.cc
   regression/metrics.cc
+  regression/decision_tree.cc
+  regression/gbdt_regressor.cc
+  regression/random_forest_regressor.cc
+  regression/xgboost_regressor.cc
+  regression/bayesian_ridge_regressor.cc
+  regression/sgd_regressor.cc
+  regression/svr_regressor.cc
+  regression/mlp_regressor.cc
+  regression/gpr_regressor.cc
+  regression/regressor_factory.cc
 )
 add_library(idcal::regression ALIAS idcal_regression)
-target_link_libraries(idcal_regression PUBLIC idcal::core PRIVATE idcal_warnings)
+target_include_directories(idcal_regression PRIVATE ${IDCAL_XGBOOST_INCLUDE_DIR}
+                                                    ${IDCAL_SVM_INCLUDE_DIR})
+target_link_libraries(idcal_regression
+  PUBLIC idcal::core
+  PRIVATE NLopt::nlopt ${IDCAL_XGBOOST_LIBRARY} ${IDCAL_SVM_LIBRARY} idcal_warnings)
 
 # idcal::tuning -- search spaces, grid search and NLopt tuning (the only NLopt user besides the
 # MLP and GPR learners).

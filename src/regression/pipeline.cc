@@ -5,17 +5,48 @@
 
 namespace idcal {
 
-PerAxisRegressor::PerAxisRegressor(std::unique_ptr<Regressor> prototype)
-    : prototype_(std::move(prototype)) {
-  if (prototype_ == nullptr) throw std::invalid_argument("PerAxisRegressor: null prototype");
+PerAxisRegressor::PerAxisRegressor(std::unique_ptr<Regressor> prototype) {
+  prototypes_.push_back(std::move(prototype));
+  if (prototypes_[0] == nullptr) throw std::invalid_argument("PerAxisRegressor: null prototype");
+}
+
+PerAxisRegressor::PerAxisRegressor(std::vector<std::unique_ptr<Regressor>> prototypes)
+    : prototypes_(std::move(prototypes)) {
+  if (prototypes_.empty()) throw std::invalid_argument("PerAxisRegressor: no prototype");
+  for (const auto& p : prototypes_) {
+    if (p == nullptr) throw std::invalid_argument("PerAxisRegressor: null prototype");
+  }
+}
+
+const Regressor& PerAxisRegressor::PrototypeFor(Eigen::Index column) const {
+  return prototypes_.size() == 1 ? *prototypes_[0] : *prototypes_.at(column);
+}
+
+bool PerAxisRegressor::SupportsWeights() const {
+  for (const auto& p : prototypes_) {
+    if (!p->SupportsWeights()) return false;
+  }
+  return true;
+}
+
+bool PerAxisRegressor::HasVariance() const {
+  for (const auto& p : prototypes_) {
+    if (!p->HasVariance()) return false;
+  }
+  return true;
 }
 
 void PerAxisRegressor::Train(const Eigen::MatrixXd& X, const Eigen::MatrixXd& Y,
                              const Eigen::VectorXd& weights) {
   CheckTrainingData(Name(), X, Y, weights);
+  if (prototypes_.size() > 1 && static_cast<Eigen::Index>(prototypes_.size()) != Y.cols()) {
+    throw std::invalid_argument(Name() + ": " + std::to_string(prototypes_.size()) +
+                                " per-axis learners for " + std::to_string(Y.cols()) +
+                                " target columns");
+  }
   std::vector<std::unique_ptr<Regressor>> axes;
   for (Eigen::Index k = 0; k < Y.cols(); ++k) {
-    axes.push_back(prototype_->Clone());
+    axes.push_back(PrototypeFor(k).Clone());
     axes.back()->Train(X, Y.col(k), weights);
   }
   axes_ = std::move(axes);
@@ -36,10 +67,12 @@ Eigen::MatrixXd PerAxisRegressor::PredictVariance(const Eigen::MatrixXd& X) cons
   return out;
 }
 
-std::string PerAxisRegressor::Name() const { return "per_axis(" + prototype_->Name() + ")"; }
+std::string PerAxisRegressor::Name() const { return "per_axis(" + prototypes_[0]->Name() + ")"; }
 
 std::unique_ptr<Regressor> PerAxisRegressor::Clone() const {
-  return std::make_unique<PerAxisRegressor>(prototype_->Clone());
+  std::vector<std::unique_ptr<Regressor>> copies;
+  for (const auto& p : prototypes_) copies.push_back(p->Clone());
+  return std::make_unique<PerAxisRegressor>(std::move(copies));
 }
 
 void ColumnMeanAndScale(const Eigen::MatrixXd& X, const Eigen::VectorXd& w,

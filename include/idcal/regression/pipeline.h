@@ -12,18 +12,20 @@
 namespace idcal {
 
 // Trains an independent Clone() of `prototype` on each column of Y (the paper's one GBDT per
-// axis). Each copy sees the same X and weights.
+// axis), or of prototypes[k] on column k (per-axis hyper-parameters; Y must then have exactly
+// that many columns). Each copy sees the same X and weights.
 class PerAxisRegressor final : public Regressor {
  public:
   explicit PerAxisRegressor(std::unique_ptr<Regressor> prototype);
+  explicit PerAxisRegressor(std::vector<std::unique_ptr<Regressor>> prototypes);
 
   void Train(const Eigen::MatrixXd& X, const Eigen::MatrixXd& Y,
              const Eigen::VectorXd& weights = Eigen::VectorXd()) override;
   Eigen::MatrixXd Predict(const Eigen::MatrixXd& X) const override;
   std::string Name() const override;
   std::unique_ptr<Regressor> Clone() const override;
-  bool SupportsWeights() const override { return prototype_->SupportsWeights(); }
-  bool HasVariance() const override { return prototype_->HasVariance(); }
+  bool SupportsWeights() const override;
+  bool HasVariance() const override;
   Eigen::MatrixXd PredictVariance(const Eigen::MatrixXd& X) const override;
   bool IsTrained() const override { return !axes_.empty(); }
   int NumInputs() const override { return num_inputs_; }
@@ -33,7 +35,9 @@ class PerAxisRegressor final : public Regressor {
   const Regressor& Axis(int k) const { return *axes_.at(k); }
 
  private:
-  std::unique_ptr<Regressor> prototype_;
+  const Regressor& PrototypeFor(Eigen::Index column) const;
+
+  std::vector<std::unique_ptr<Regressor>> prototypes_;  // one, or one per column
   std::vector<std::unique_ptr<Regressor>> axes_;
   int num_inputs_ = 0;
 };

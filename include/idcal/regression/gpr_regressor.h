@@ -1,0 +1,128 @@
+// Gaussian-process regression with an ARD kernel, a white-noise term and hyper-parameters fitted
+// by maximising the log marginal likelihood.
+//
+// Model (m training rows x_i, targets t_i, weights w_i > 0):
+//   t = (y - mu) / s_y                       mu, s_y = weighted mean and std of y when
+//                                            normalize_y, else mu = 0, s_y = 1
+//   t_i = f(x_i) + e_i,  f ~ GP(0, k),  e_i ~ N(0, sn2 / w_i)
+//   k(x, x') = s2 * g(r),  r^2 = sum_j ((x_j - x'_j) / l_j)^2
+//     rbf:      g(r) = exp(-r^2 / 2)
+//     matern52: g(r) = (1 + sqrt(5) r + 5 r^2 / 3) exp(-sqrt(5) r)
+// With Ky = K + D, D = diag(sn2 / w_i) (+ a jitter, see below), L = chol(Ky), a = Ky^-1 t:
+//   LML = -t^T a / 2 - sum_i log L_ii - (m / 2) log(2 pi)
+//   dLML/dtheta = tr((a a^T - Ky^-1) dKy/dtheta) / 2, for theta in
+//   (log l_1 .. log l_d, log s2, log sn2), maximised by NLopt's L-BFGS within the bounds
+//   l_j in [1e-2, 1e3] * c_j,  s2 in [1e-5, 1e5] * v,  sn2 in [1e-8, 10] * v
+// where c_j = weighted population std of input column j (1 for a constant column), so the bounds
+// are [1e-2, 1e3] on standardised inputs, and v = weighted mean of t^2 (1 when normalize_y, or
+// when t is all zero). The first start is the options' initial values; n_restarts more are drawn
+// uniformly in the log-bounds with Rng(seed); the highest LML wins.
+// Prediction at x* (k* = k(X, x*)):  mean = mu + s_y k*^T a,
+//   variance = s_y^2 (s2 - k*^T Ky^-1 k*)   (+ s_y^2 sn2 when include_noise).
+//
+// Weights: a row of weight w has noise sn2 / w. Rows of weight 0 carry no information and are
+// dropped. For fixed hyper-parameters a row of weight 2 gives exactly the posterior of that row
+// duplicated (two observations of f(x) with noise sn2 equal one with noise sn2 / 2); the LML
+// differs by a term that depends on sn2, so the fitted hyper-parameters, and hence the
+// predictions, are not exactly those of duplicated data.
+//
+// Cholesky: when Ky is not numerically positive definite, jitter 1e-10 * mean(diag Ky) is added
+// to the diagonal, growing x10 up to 1e-4 * mean(diag Ky); beyond that std::runtime_error.
+#ifndef IDCAL_REGRESSION_GPR_REGRESSOR_H_
+#define IDCAL_REGRESSION_GPR_REGRESSOR_H_
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "idcal/core/params.h"
+#include "idcal/regression/regressor.h"
+
+namespace idcal {
+
+enum class GprKernel { kRbf, kMatern52 };
+
+struct GprOptions {
+  // Covariance shape; both have one length scale per input (ARD).
+  GprKernel kernel = GprKernel::kRbf;
+  // Subtract the weighted mean of y and divide by its weighted std before fitting.
+  bool normalize_y = true;
+  // Fit the hyper-parameters by maximising the LML; false keeps the initial values below.
+  bool optimize = true;
+  // Extra optimiser starts after the first (0 = only the initial values).
+  int n_restarts = 2;
+  // Initial length scale of every input, in units of that column's std c_j, in [1e-2, 1e3].
+  double length_scale = 1.0;
+  // Initial signal variance s2, in units of v, in [1e-5, 1e5].
+  double signal_variance = 1.0;
+  // Initial noise variance sn2, in units of v, in [1e-8, 10].
+  double noise_variance = 0.1;
+  // PredictVariance adds the noise variance sn2 (of a weight-1 row) to the latent variance.
+  bool include_noise = false;
+  // Maximum LML + gradient evaluations per optimiser start.
+  int max_iter = 500;
+  // Relative LML change that ends an optimiser start (NLopt ftol_rel).
+  double tol = 1e-9;
+  // Seeds the restart points.
+  uint64_t seed = 0;
+
+  // Reads the keys kernel, normalize_y, optimize, n_restarts, length_scale, signal_variance,
+  // noise_variance, include_noise, max_iter, tol, seed. Throws InputError on unknown keys or
+  // out-of-range values; copies the specs into *specs when non-null.
+  static GprOptions FromParams(const ParamMap& params, std::vector<ParamSpec>* specs = nullptr);
+  bool IsValid(std::string* error) const;
+};
+
+const char* GprKernelName(GprKernel kernel);
+
+// Factory name "gpr". Throws std::invalid_argument on invalid options.
+std::unique_ptr<Regressor> NewGprRegressor(const GprOptions& options);
+
+class GprRegressor final : public SingleOutputRegressor {
+ public:
+  explicit GprRegressor(const GprOptions& options);
+
+  std::string Name() const override { return "gpr"; }
+  std::unique_ptr<Regressor> Clone() const override;
+  bool HasVariance() const override { return true; }
+
+  const GprOptions& options() const { return options_; }
+  // Fitted hyper-parameters, in the units of the inputs given to Train and of the normalised
+  // targets t; valid after Train.
+  const Eigen::VectorXd& length_scales() const { return length_scales_; }
+  double signal_variance() const { return signal_variance_; }
+  double noise_variance() const { return noise_variance_; }
+  // LML of t at the fitted hyper-parameters.
+  double log_marginal_likelihood() const { return log_marginal_likelihood_; }
+  // Jitter that had to be added to the diagonal of Ky in the final factorisation (usually 0).
+  double jitter() const { return jitter_; }
+
+ protected:
+  void Fit(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, const Eigen::VectorXd& w) override;
+  Eigen::VectorXd PredictColumn(const Eigen::MatrixXd& X) const override;
+  Eigen::VectorXd PredictColumnVariance(const Eigen::MatrixXd& X) const override;
+
+ private:
+  GprOptions options_;
+  Eigen::MatrixXd X_;         // training inputs with positive weight
+  Eigen::VectorXd alpha_;     // Ky^-1 t
+  Eigen::MatrixXd cholesky_;  // lower triangular L, Ky = L L^T
+  Eigen::VectorXd length_scales_;
+  double signal_variance_ = 0, noise_variance_ = 0;
+  double log_marginal_likelihood_ = 0, jitter_ = 0;
+  double y_mean_ = 0, y_scale_ = 1;
+};
+
+// The LML above of targets t under the zero-mean GP with
+// log_params = (log l_1 .. log l_d, log s2, log sn2) and row noise sn2 / w_i (w_i > 0); fills
+// *gradient (size d + 2) when non-null. Exposed for gradient checks.
+double GprLogMarginalLikelihood(GprKernel kernel, const Eigen::MatrixXd& X,
+                                const Eigen::VectorXd& t, const Eigen::VectorXd& w,
+                                const Eigen::VectorXd& log_params, Eigen::VectorXd* gradient);
+
+}  // namespace idcal
+
+#endif  // IDCAL_REGRESSION_GPR_REGRESSOR_H_

@@ -1,0 +1,220 @@
+#include "idcal/regression/sgd_regressor.h"
+
+#include <algorithm>
+#include <climits>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <stdexcept>
+
+#include "idcal/core/error.h"
+#include "idcal/core/random.h"
+
+namespace idcal {
+
+namespace {
+
+const std::vector<std::string>& PenaltyNames() {
+  static const std::vector<std::string> names = {"l2", "l1", "elasticnet", "none"};
+  return names;
+}
+
+const std::vector<std::string>& LearningRateNames() {
+  static const std::vector<std::string> names = {"invscaling", "constant", "optimal", "adaptive"};
+  return names;
+}
+
+bool Contains(const std::vector<std::string>& names, const std::string& name) {
+  return std::find(names.begin(), names.end(), name) != names.end();
+}
+
+}  // namespace
+
+bool SgdOptions::IsValid(std::string* error) const {
+  const auto fail = [error](const std::string& message) {
+    *error = "sgd: " + message;
+    return false;
+  };
+  if (!Contains(PenaltyNames(), penalty)) {
+    return fail("unknown penalty '" + penalty + "' (valid: l2, l1, elasticnet, none)");
+  }
+  if (!Contains(LearningRateNames(), learning_rate)) {
+    return fail("unknown learning_rate '" + learning_rate +
+                "' (valid: invscaling, constant, optimal, adaptive)");
+  }
+  if (!(alpha >= 0.0) || !std::isfinite(alpha)) return fail("alpha must be finite and >= 0");
+  if (learning_rate == "optimal" && !(alpha > 0.0)) {
+    return fail("learning_rate 'optimal' needs alpha > 0");
+  }
+  if (!(l1_ratio >= 0.0 && l1_ratio <= 1.0)) return fail("l1_ratio must be in [0, 1]");
+  if (learning_rate != "optimal" && (!(eta0 > 0.0) || !std::isfinite(eta0))) {
+    return fail("eta0 must be finite and > 0 for learning_rate '" + learning_rate + "'");
+  }
+  if (!std::isfinite(power_t)) return fail("power_t must be finite");
+  if (max_iter < 1) return fail("max_iter must be >= 1");
+  if (std::isnan(tol) || std::isinf(tol)) return fail("tol must be finite (negative = off)");
+  if (n_iter_no_change < 1) return fail("n_iter_no_change must be >= 1");
+  return true;
+}
+
+SgdOptions SgdOptions::FromParams(const ParamMap& params, std::vector<ParamSpec>* specs) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  ParamReader reader("learner 'sgd'", params);
+  SgdOptions o;
+  o.penalty = reader.Choice("penalty", o.penalty, PenaltyNames(), "regulariser of the weights");
+  o.alpha = reader.Double("alpha", o.alpha, 0.0, kInf, "regularisation strength");
+  o.l1_ratio = reader.Double("l1_ratio", o.l1_ratio, 0.0, 1.0, "L1 share of elasticnet");
+  o.learning_rate = reader.Choice("learning_rate", o.learning_rate, LearningRateNames(),
+                                  "step-size schedule");
+  o.eta0 = reader.Double("eta0", o.eta0, 0.0, kInf, "initial step size (> 0 unless optimal)");
+  o.power_t = reader.Double("power_t", o.power_t, -kInf, kInf,
+                            "exponent of invscaling: eta = eta0 / t^power_t");
+  o.max_iter = reader.Int("max_iter", o.max_iter, 1, 10000000, "maximum number of epochs");
+  o.tol = reader.Double("tol", o.tol, -kInf, kInf,
+                        "stop when the epoch loss improves by less than tol * sum(w) "
+                        "(negative = off)");
+  o.n_iter_no_change = reader.Int("n_iter_no_change", o.n_iter_no_change, 1, 1000000,
+                                  "epochs without improvement before stopping");
+  o.shuffle = reader.Bool("shuffle", o.shuffle, "reshuffle the rows every epoch");
+  o.fit_intercept = reader.Bool("fit_intercept", o.fit_intercept, "fit an intercept");
+  o.average = reader.Bool("average", o.average, "return the average of the SGD iterates");
+  o.seed = static_cast<uint64_t>(reader.Int("seed", 0, 0, INT_MAX, "seed of the shuffle"));
+  reader.Finish();
+  if (specs != nullptr) *specs = reader.specs();
+  std::string error;
+  if (!o.IsValid(&error)) throw InputError(error);
+  return o;
+}
+
+namespace {
+
+class SgdRegressor final : public SingleOutputRegressor {
+ public:
+  explicit SgdRegressor(const SgdOptions& options) : options_(options) {}
+
+  std::string Name() const override { return "sgd"; }
+  std::unique_ptr<Regressor> Clone() const override {
+    return std::make_unique<SgdRegressor>(options_);
+  }
+
+ protected:
+  void Fit(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, const Eigen::VectorXd& w) override;
+  Eigen::VectorXd PredictColumn(const Eigen::MatrixXd& X) const override {
+    return (X * coef_).array() + intercept_;
+  }
+
+ private:
+  SgdOptions options_;
+  Eigen::VectorXd coef_;
+  double intercept_ = 0.0;
+};
+
+void SgdRegressor::Fit(const Eigen::MatrixXd& X, const Eigen::VectorXd& y,
+                       const Eigen::VectorXd& w) {
+  const SgdOptions& o = options_;
+  const int m = static_cast<int>(X.rows());
+  const Eigen::Index d = X.cols();
+  const bool shrink_l2 = o.penalty == "l2" || o.penalty == "elasticnet";
+  const bool truncate_l1 = o.penalty == "l1" || o.penalty == "elasticnet";
+  const double l1_ratio = o.penalty == "l1" ? 1.0 : (o.penalty == "elasticnet" ? o.l1_ratio : 0.0);
+  constexpr double kMaxGradient = 1e12;
+
+  // Bottou's "optimal" schedule: typw = sqrt(1 / sqrt(alpha)), eta0' = typw / max(1, dL/dp at
+  // p = -typw, y = 1) = typw for the squared loss, and t0 = 1 / (eta0' alpha) so that the first
+  // step uses eta0'.
+  double optimal_t0 = 0.0;
+  if (o.learning_rate == "optimal") {
+    const double typw = std::sqrt(1.0 / std::sqrt(o.alpha));
+    const double initial_eta = typw / std::max(1.0, -typw - 1.0);
+    optimal_t0 = 1.0 / (initial_eta * o.alpha);
+  }
+
+  Eigen::VectorXd coef = Eigen::VectorXd::Zero(d), coef_avg = Eigen::VectorXd::Zero(d);
+  double b = 0.0, b_avg = 0.0;
+  // Truncated L1: u = total L1 penalty per weight so far, q_j = penalty actually applied to coef_j.
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(d);
+  double u = 0.0;
+
+  std::vector<int> order(static_cast<size_t>(m));
+  std::iota(order.begin(), order.end(), 0);
+  Rng rng(o.seed);
+  const double weight_sum = w.sum();
+  double eta = o.eta0;
+  double t = 1.0;
+  double best_loss = std::numeric_limits<double>::infinity();
+  int no_improvement = 0;
+
+  for (int epoch = 0; epoch < o.max_iter; ++epoch) {
+    if (o.shuffle) rng.Shuffle(order);
+    double epoch_loss = 0.0;
+    for (const int i : order) {
+      const double p = X.row(i).dot(coef) + b;
+      if (o.learning_rate == "optimal") {
+        eta = 1.0 / (o.alpha * (optimal_t0 + t - 1.0));
+      } else if (o.learning_rate == "invscaling") {
+        eta = o.eta0 / std::pow(t, o.power_t);
+      }
+      const double r = p - y(i);
+      epoch_loss += w(i) * 0.5 * r * r;
+      // Step -eta w_i dL/dp, with dL/dp = p - y clipped to +-1e12.
+      const double step = -eta * std::clamp(r, -kMaxGradient, kMaxGradient) * w(i);
+      if (shrink_l2) coef *= std::max(0.0, 1.0 - (1.0 - l1_ratio) * eta * o.alpha);
+      if (step != 0.0) {
+        coef += step * X.row(i).transpose();
+        if (o.fit_intercept) b += step;
+      }
+      if (o.average) {
+        // Running mean of the iterates: avg_t = avg_{t-1} + (theta_t - avg_{t-1}) / t.
+        coef_avg += (coef - coef_avg) / t;
+        b_avg += (b - b_avg) / t;
+      }
+      if (truncate_l1) {
+        // Move each weight towards 0 by what it still owes of u, never across 0.
+        u += l1_ratio * eta * o.alpha;
+        for (Eigen::Index j = 0; j < d; ++j) {
+          const double before = coef(j);
+          if (before > 0.0) {
+            coef(j) = std::max(0.0, before - (u + q(j)));
+          } else if (before < 0.0) {
+            coef(j) = std::min(0.0, before + (u - q(j)));
+          }
+          q(j) += coef(j) - before;
+        }
+      }
+      t += 1.0;
+    }
+    if (!coef.allFinite() || !std::isfinite(b)) {
+      throw std::runtime_error("sgd: floating-point overflow in epoch " +
+                               std::to_string(epoch + 1) +
+                               " (standardise the inputs or lower eta0)");
+    }
+    if (o.tol >= 0.0) {
+      if (epoch_loss > best_loss - o.tol * weight_sum) {
+        ++no_improvement;
+      } else {
+        no_improvement = 0;
+      }
+      best_loss = std::min(best_loss, epoch_loss);
+    }
+    if (no_improvement >= o.n_iter_no_change) {
+      if (o.learning_rate == "adaptive" && eta > 1e-6) {
+        eta /= 5.0;
+        no_improvement = 0;
+      } else {
+        break;
+      }
+    }
+  }
+  coef_ = o.average ? coef_avg : coef;
+  intercept_ = o.average ? b_avg : b;
+}
+
+}  // namespace
+
+std::unique_ptr<Regressor> NewSgdRegressor(const SgdOptions& options) {
+  std::string error;
+  if (!options.IsValid(&error)) throw std::invalid_argument(error);
+  return std::make_unique<SgdRegressor>(options);
+}
+
+}  // namespace idcal
