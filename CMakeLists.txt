@@ -31,6 +31,7 @@ if(IDCAL_WARNINGS_AS_ERRORS)
 endif()
 
 add_subdirectory(src)
+add_subdirectory(experiments)
 
 if(IDCAL_BUILD_TESTS)
   enable_testing()

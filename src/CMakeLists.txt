@@ -86,6 +86,16 @@ add_library(idcal_tuning
 add_library(idcal::tuning ALIAS idcal_tuning)
 target_link_libraries(idcal_tuning PUBLIC idcal::core PRIVATE NLopt::nlopt idcal_warnings)
 
+# idcal::evaluation -- the residual pipeline (geometry, ID-DE, learner) and split protocols.
+add_library(idcal_evaluation
+  evaluation/residual_pipeline.cc
+  evaluation/protocol.cc
+)
+add_library(idcal::evaluation ALIAS idcal_evaluation)
+target_link_libraries(idcal_evaluation
+  PUBLIC idcal::calibration idcal::diffusion idcal::regression idcal::tuning
+  PRIVATE idcal_warnings)
+
 # The command-line front end: a library (so tests can drive it) and the `idcal` executable.
 add_library(idcal_cli
   cli/flags.cc

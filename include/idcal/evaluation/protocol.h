@@ -1,0 +1,109 @@
+// Leak-free evaluation of a residual pipeline over train/test splits, with optional tuning on
+// each training part, and the named "leaky" ablation that exists only to show what diffusing
+// before the split does.
+//
+// Leak-free (default): for every split, FittedPipeline::Fit sees the training rows only
+// (geometric calibration, ID-DE statistics and virtual samples, learner); the test rows are
+// predicted and scored. Tuning, when configured, runs inner k-fold CV inside the training part:
+// each inner fold calibrates on its own inner-training rows and diffuses them only.
+//
+// Leaky ablation ("leaky: true"): geometric calibration on ALL rows, ID-DE statistics and virtual
+// samples from ALL rows; each split then trains on its real training rows plus every virtual row
+// (those made from its test rows included) and is scored on its real test rows. Every output of
+// a leaky run says so.
+#ifndef IDCAL_EVALUATION_PROTOCOL_H_
+#define IDCAL_EVALUATION_PROTOCOL_H_
+
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "idcal/core/error_stats.h"
+#include "idcal/core/json_writer.h"
+#include "idcal/core/statistics.h"
+#include "idcal/data/split.h"
+#include "idcal/evaluation/residual_pipeline.h"
+#include "idcal/regression/metrics.h"
+#include "idcal/tuning/nlopt_tuner.h"
+#include "idcal/tuning/search_space.h"
+
+namespace idcal {
+
+// Tuning on each outer training part. Keys address the pipeline: "learner.<name>" for a learner
+// hyper-parameter, "diffusion.mu" (one value), "diffusion.samples", "diffusion.membership",
+// "diffusion.skew", "diffusion.enabled". The objective is the inner-CV mean squared error of the
+// residual prediction, averaged over the three axes (joint) or per axis.
+struct TuningConfig {
+  std::string method = "none";  // "none" | "grid" | "nlopt"
+  // Joint (default): one setting for all axes, chosen on the mean over axes — three times the
+  // data per decision, which matters on 42 samples. Per-axis: each axis picks its own learner
+  // setting (learner keys only).
+  bool per_axis = false;
+  int inner_folds = 5;
+  ParamGrid grid;           // method grid
+  SearchSpace space;        // method nlopt
+  NloptTunerOptions nlopt;  // method nlopt
+  int num_threads = 1;      // grid points scored concurrently
+};
+
+// The configuration with the tuned keys applied. Throws InputError on an unknown key.
+PipelineConfig ApplyTunedParams(const PipelineConfig& config, const ParamMap& params);
+
+struct TunedPipeline {
+  PipelineConfig config;   // with the best setting applied
+  TuningSummary summary;   // joint tuning log (per-axis: the joint log of the same grid)
+  std::vector<ParamMap> axis_best;  // per-axis choices (per_axis only)
+};
+
+// Tunes on `train` only (inner CV). Throws InputError on an invalid tuning configuration.
+TunedPipeline TunePipeline(const PipelineConfig& config, const TuningConfig& tuning,
+                           const PoseDataset& train, uint64_t seed);
+
+struct ProtocolOptions {
+  bool leaky = false;
+  TuningConfig tuning;
+  int num_threads = 0;             // splits evaluated concurrently (0 = all cores)
+  std::ostream* progress = nullptr;
+  uint64_t seed = 0;               // inner-CV fold seeds derive from it and the split index
+};
+
+struct SplitOutcome {
+  int index = 0;
+  std::vector<long long> test_ids;
+  int training_rows = 0;  // rows the learner saw (real + virtual)
+  ErrorStats nominal, geometric, compensated;  // position errors on the test poses [mm]
+  RegressionMetrics residual;                  // residual prediction on the test poses
+  PipelinePrediction prediction;
+  Eigen::MatrixXd measured;
+  ParamMap tuned;  // the tuned setting of this split (empty when not tuned)
+};
+
+struct ProtocolResult {
+  bool leaky = false;
+  std::string tuning_method = "none";
+  std::vector<SplitOutcome> splits;
+  double seconds = 0;
+
+  std::vector<double> Values(const std::string& metric) const;  // per split, see MetricNames()
+};
+
+// "compensated_mean_mm", "compensated_max_mm", "compensated_rms_mm", "geometric_mean_mm",
+// "geometric_max_mm", "nominal_mean_mm", "residual_mae", "residual_mse", "residual_r2".
+std::vector<std::string> MetricNames();
+
+// Runs the protocol. Each split is independent and seeded from its index, so results do not
+// depend on the thread count.
+ProtocolResult RunProtocol(const PoseDataset& data, const std::vector<TrainTestSplit>& splits,
+                           const PipelineConfig& config, const ProtocolOptions& options);
+
+// Mean, std (n-1), median, min, max of every metric over the splits.
+JsonValue SummarizeProtocol(const ProtocolResult& result);
+// Paired comparison of two protocols over the same splits, for one metric (lower is better for
+// errors; for r2 the sign is flipped so that "wins" still means better).
+PairedComparison CompareProtocols(const ProtocolResult& a, const ProtocolResult& b,
+                                  const std::string& metric);
+JsonValue ToJson(const PairedComparison& comparison);
+
+}  // namespace idcal
+
+#endif  // IDCAL_EVALUATION_PROTOCOL_H_

@@ -1,0 +1,323 @@
+#include "idcal/evaluation/protocol.h"
+
+#include <chrono>
+#include <cmath>
+#include <mutex>
+
+#include "idcal/core/error.h"
+#include "idcal/core/parallel.h"
+#include "idcal/tuning/grid_search.h"
+
+namespace idcal {
+namespace {
+
+double AsDouble(const std::string& key, const ParamValue& v) {
+  if (const double* d = std::get_if<double>(&v)) return *d;
+  if (const long long* i = std::get_if<long long>(&v)) return static_cast<double>(*i);
+  throw InputError("tuning: " + key + " = " + ParamValueToString(v) + " must be a number");
+}
+
+const std::string kLearnerPrefix = "learner.";
+
+// Inner-CV data of one training part: per fold, the residual targets from a geometric stage
+// fitted on that fold's training rows only.
+struct InnerFold {
+  Eigen::MatrixXd X_train, Y_train, X_val, Y_val;
+};
+
+std::vector<InnerFold> MakeInnerFolds(const PipelineConfig& config, const PoseDataset& train,
+                                      int folds, uint64_t seed) {
+  std::vector<InnerFold> out;
+  for (const TrainTestSplit& split : KFoldSplits(train.NumPoses(), folds, true, seed)) {
+    const PoseDataset inner_train = train.Subset(split.train);
+    const PoseDataset inner_val = train.Subset(split.test);
+    const GeometricStage geometry = GeometricStage::Fit(config, inner_train);
+    out.push_back({inner_train.q, geometry.Residuals(inner_train), inner_val.q,
+                   geometry.Residuals(inner_val)});
+  }
+  return out;
+}
+
+// Inner-CV mean squared error per axis of the configuration with `params` applied.
+Eigen::VectorXd CrossValidatedMse(const PipelineConfig& base, const ParamMap& params,
+                                  const std::vector<InnerFold>& folds) {
+  const PipelineConfig config = ApplyTunedParams(base, params);
+  Eigen::VectorXd mse = Eigen::VectorXd::Zero(folds.front().Y_train.cols());
+  for (const InnerFold& fold : folds) {
+    std::unique_ptr<Regressor> learner = MakePipelineLearner(config, static_cast<int>(mse.size()));
+    TrainWithDiffusion(config, fold.X_train, fold.Y_train, learner.get());
+    const Eigen::MatrixXd error = fold.Y_val - learner->Predict(fold.X_val);
+    mse += error.array().square().colwise().mean().matrix().transpose();
+  }
+  return mse / static_cast<double>(folds.size());
+}
+
+ParamMap StripLearnerPrefix(const ParamMap& params) {
+  ParamMap out;
+  for (const auto& item : params.values()) {
+    if (item.first.rfind(kLearnerPrefix, 0) != 0) {
+      throw InputError("tuning: per-axis tuning takes learner keys only, got '" + item.first + "'");
+    }
+    out.Set(item.first.substr(kLearnerPrefix.size()), item.second);
+  }
+  return out;
+}
+
+}  // namespace
+
+PipelineConfig ApplyTunedParams(const PipelineConfig& config, const ParamMap& params) {
+  PipelineConfig out = config;
+  for (const auto& item : params.values()) {
+    const std::string& key = item.first;
+    const ParamValue& value = item.second;
+    if (key.rfind(kLearnerPrefix, 0) == 0) {
+      out.learner_params.Set(key.substr(kLearnerPrefix.size()), value);
+    } else if (key == "diffusion.mu") {
+      out.diffusion.mu = {AsDouble(key, value)};
+    } else if (key == "diffusion.samples") {
+      out.diffusion.samples = static_cast<int>(std::lround(AsDouble(key, value)));
+    } else if (key == "diffusion.membership" || key == "diffusion.skew") {
+      const std::string* text = std::get_if<std::string>(&value);
+      if (text == nullptr) throw InputError("tuning: " + key + " must be a name");
+      (key == "diffusion.skew" ? out.diffusion.skew : out.diffusion.membership) = *text;
+    } else if (key == "diffusion.enabled") {
+      const bool* flag = std::get_if<bool>(&value);
+      if (flag == nullptr) throw InputError("tuning: diffusion.enabled must be true or false");
+      out.diffusion_enabled = *flag;
+    } else {
+      throw InputError("tuning: unknown key '" + key +
+                       "' (learner.<parameter>, diffusion.mu, diffusion.samples, "
+                       "diffusion.membership, diffusion.skew, diffusion.enabled)");
+    }
+  }
+  return out;
+}
+
+TunedPipeline TunePipeline(const PipelineConfig& config, const TuningConfig& tuning,
+                           const PoseDataset& train, uint64_t seed) {
+  TunedPipeline out;
+  out.config = config;
+  if (tuning.method == "none") return out;
+  if (tuning.method != "grid" && tuning.method != "nlopt") {
+    throw InputError("tuning.method '" + tuning.method + "' (valid: none, grid, nlopt)");
+  }
+  const std::vector<InnerFold> folds = MakeInnerFolds(config, train, tuning.inner_folds, seed);
+  if (tuning.method == "nlopt") {
+    if (tuning.per_axis) throw InputError("tuning: per-axis tuning needs method grid");
+    out.summary = NloptTune(
+        tuning.space,
+        [&](const ParamMap& p) { return CrossValidatedMse(config, p, folds).mean(); },
+        tuning.nlopt);
+  } else if (!tuning.per_axis) {
+    GridSearchOptions grid_options;
+    grid_options.num_threads = tuning.num_threads;
+    out.summary = GridSearch(
+        tuning.grid,
+        [&](const ParamMap& p) { return CrossValidatedMse(config, p, folds).mean(); },
+        grid_options);
+  } else {
+    // One CV run per point gives every axis's error; each axis then picks its own best.
+    const std::vector<ParamMap> points = tuning.grid.Points();
+    if (points.empty()) throw InputError("tuning: the grid is empty");
+    std::vector<Eigen::VectorXd> per_axis(points.size());
+    std::vector<TuningEvaluation> evaluations(points.size());
+    ParallelFor(static_cast<int>(points.size()), tuning.num_threads, [&](int i) {
+      evaluations[i] = EvaluatePoint(
+          points[i],
+          [&](const ParamMap& p) {
+            per_axis[i] = CrossValidatedMse(config, p, folds);
+            return per_axis[i].mean();
+          },
+          "grid");
+    });
+    out.summary.method = "grid (per axis)";
+    out.summary.evaluations = evaluations;
+    const int axes = static_cast<int>(folds.front().Y_train.cols());
+    for (int k = 0; k < axes; ++k) {
+      int best = -1;
+      for (size_t i = 0; i < points.size(); ++i) {
+        if (evaluations[i].ok && (best < 0 || per_axis[i](k) < per_axis[best](k))) best = static_cast<int>(i);
+      }
+      if (best < 0) throw std::runtime_error("per-axis tuning: every grid point failed");
+      out.axis_best.push_back(points[best]);
+    }
+    for (size_t i = 0; i < evaluations.size(); ++i) {
+      if (evaluations[i].ok && (out.summary.best_index < 0 || evaluations[i].score < out.summary.best_score)) {
+        out.summary.best_index = static_cast<int>(i);
+        out.summary.best_score = evaluations[i].score;
+        out.summary.best_params = points[i];
+      }
+    }
+    for (const ParamMap& best : out.axis_best) {
+      ParamMap merged = config.learner_params;
+      const ParamMap stripped = StripLearnerPrefix(best);
+      for (const auto& item : stripped.values()) merged.Set(item.first, item.second);
+      out.config.axis_params.push_back(merged);
+    }
+    return out;
+  }
+  if (!out.summary.HasBest()) {
+    throw std::runtime_error("tuning: every evaluated setting failed (" + out.summary.message + ")");
+  }
+  out.config = ApplyTunedParams(config, out.summary.best_params);
+  return out;
+}
+
+std::vector<std::string> MetricNames() {
+  return {"compensated_mean_mm", "compensated_max_mm", "compensated_rms_mm", "geometric_mean_mm",
+          "geometric_max_mm",    "nominal_mean_mm",    "residual_mae",       "residual_mse",
+          "residual_r2"};
+}
+
+std::vector<double> ProtocolResult::Values(const std::string& metric) const {
+  std::vector<double> out;
+  for (const SplitOutcome& s : splits) {
+    if (metric == "compensated_mean_mm") out.push_back(s.compensated.mean_mm);
+    else if (metric == "compensated_max_mm") out.push_back(s.compensated.max_mm);
+    else if (metric == "compensated_rms_mm") out.push_back(s.compensated.rms_mm);
+    else if (metric == "geometric_mean_mm") out.push_back(s.geometric.mean_mm);
+    else if (metric == "geometric_max_mm") out.push_back(s.geometric.max_mm);
+    else if (metric == "nominal_mean_mm") out.push_back(s.nominal.mean_mm);
+    else if (metric == "residual_mae") out.push_back(s.residual.mean_mae);
+    else if (metric == "residual_mse") out.push_back(s.residual.mean_mse);
+    else if (metric == "residual_r2") out.push_back(s.residual.mean_r2);
+    else throw std::invalid_argument("unknown metric '" + metric + "'");
+  }
+  return out;
+}
+
+ProtocolResult RunProtocol(const PoseDataset& data, const std::vector<TrainTestSplit>& splits,
+                           const PipelineConfig& config, const ProtocolOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  config.Validate();
+  if (options.leaky && options.tuning.method != "none") {
+    throw InputError("the leaky ablation does not combine with tuning");
+  }
+  ProtocolResult result;
+  result.leaky = options.leaky;
+  result.tuning_method = options.tuning.method;
+  result.splits.resize(splits.size());
+  const Eigen::MatrixXd nominal = NominalPositions(data, config.robot);
+
+  // Leaky ablation: geometry and ID-DE on every row, before any split.
+  std::unique_ptr<GeometricStage> leaky_geometry;
+  EnhancedSet leaky_set;
+  if (options.leaky) {
+    leaky_geometry = std::make_unique<GeometricStage>(GeometricStage::Fit(config, data));
+    if (config.diffusion_enabled) {
+      leaky_set = EnhanceTrainingSet(data.q, leaky_geometry->Residuals(data), config.diffusion);
+    }
+  }
+
+  Progress progress(std::string(options.leaky ? "leaky " : "") + "splits (" + config.learner + ")",
+                    static_cast<int>(splits.size()), options.progress);
+  ParallelFor(static_cast<int>(splits.size()), options.num_threads, [&](int s) {
+    const TrainTestSplit& split = splits[s];
+    const PoseDataset train = data.Subset(split.train);
+    const PoseDataset test = data.Subset(split.test);
+    SplitOutcome& out = result.splits[s];
+    out.index = s;
+    out.test_ids = test.ids;
+    out.measured = test.measured;
+    Eigen::MatrixXd target;
+    if (!options.leaky) {
+      PipelineConfig split_config = config;
+      if (options.tuning.method != "none") {
+        const TunedPipeline tuned =
+            TunePipeline(config, options.tuning, train, options.seed * 1000003ULL + s);
+        split_config = tuned.config;
+        out.tuned = tuned.summary.best_params;
+      }
+      const FittedPipeline fitted = FittedPipeline::Fit(split_config, train);
+      out.prediction = fitted.Predict(test);
+      out.training_rows = fitted.training_rows();
+      target = fitted.TargetResiduals(test);
+    } else {
+      std::unique_ptr<Regressor> learner = MakePipelineLearner(config);
+      const Eigen::MatrixXd e_train = leaky_geometry->Residuals(train);
+      if (config.diffusion_enabled) {
+        // Real training rows plus every virtual row, those made from test rows included.
+        const int virtual_rows = leaky_set.NumRows() - leaky_set.num_real;
+        Eigen::MatrixXd X(train.NumPoses() + virtual_rows, train.NumJoints());
+        Eigen::MatrixXd Y(X.rows(), 3);
+        Eigen::VectorXd w(X.rows());
+        X << train.q, leaky_set.X.bottomRows(virtual_rows);
+        Y << e_train, leaky_set.Y.bottomRows(virtual_rows);
+        w << Eigen::VectorXd::Ones(train.NumPoses()), leaky_set.weights.tail(virtual_rows);
+        const bool weighted = config.diffusion.weights && learner->SupportsWeights();
+        learner->Train(X, Y, weighted ? w : Eigen::VectorXd());
+        out.training_rows = static_cast<int>(X.rows());
+      } else {
+        learner->Train(train.q, e_train);
+        out.training_rows = train.NumPoses();
+      }
+      out.prediction.geometric = leaky_geometry->Positions(test);
+      out.prediction.residual = learner->Predict(test.q);
+      out.prediction.compensated = out.prediction.geometric + out.prediction.residual;
+      target = test.measured - out.prediction.geometric;
+    }
+    Eigen::MatrixXd nominal_test(split.test.size(), 3);
+    for (size_t i = 0; i < split.test.size(); ++i) nominal_test.row(i) = nominal.row(split.test[i]);
+    out.nominal = PositionErrorStats(nominal_test, test.measured);
+    out.geometric = PositionErrorStats(out.prediction.geometric, test.measured);
+    out.compensated = PositionErrorStats(out.prediction.compensated, test.measured);
+    out.residual = EvaluateRegression(target, out.prediction.residual);
+    progress.Tick();
+  });
+  progress.Finish();
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+JsonValue SummarizeProtocol(const ProtocolResult& result) {
+  JsonValue out = JsonValue::Object();
+  out.Set("leaky", result.leaky);
+  out.Set("tuning", result.tuning_method);
+  out.Set("splits", static_cast<int>(result.splits.size()));
+  JsonValue metrics = JsonValue::Object();
+  for (const std::string& name : MetricNames()) {
+    const std::vector<double> values = result.Values(name);
+    const MeanStd summary = Summarize(values);
+    JsonValue m = ToJson(summary);
+    m.Set("median", Median(values));
+    metrics.Set(name, m);
+  }
+  out.Set("metrics", metrics);
+  out.Set("seconds", result.seconds);
+  return out;
+}
+
+PairedComparison CompareProtocols(const ProtocolResult& a, const ProtocolResult& b,
+                                  const std::string& metric) {
+  if (a.splits.size() != b.splits.size()) {
+    throw std::invalid_argument("CompareProtocols: different numbers of splits");
+  }
+  for (size_t s = 0; s < a.splits.size(); ++s) {
+    if (a.splits[s].test_ids != b.splits[s].test_ids) {
+      throw std::invalid_argument("CompareProtocols: split " + std::to_string(s) +
+                                  " tests different poses");
+    }
+  }
+  std::vector<double> va = a.Values(metric), vb = b.Values(metric);
+  if (metric == "residual_r2") {
+    for (double& v : va) v = -v;
+    for (double& v : vb) v = -v;
+  }
+  return ComparePaired(va, vb);
+}
+
+JsonValue ToJson(const PairedComparison& c) {
+  JsonValue out = JsonValue::Object();
+  out.Set("n", c.n);
+  out.Set("mean_difference", c.mean_difference);
+  out.Set("median_difference", c.median_difference);
+  out.Set("wins_a", c.wins_a);
+  out.Set("wins_b", c.wins_b);
+  out.Set("ties", c.ties);
+  out.Set("wilcoxon_statistic", c.wilcoxon.statistic);
+  out.Set("wilcoxon_p", c.wilcoxon.p_value);
+  out.Set("wilcoxon_exact", c.wilcoxon.exact);
+  return out;
+}
+
+}  // namespace idcal
