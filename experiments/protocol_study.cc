@@ -132,7 +132,7 @@ int Run(const std::vector<std::string>& args) {
   double best_error = 1e300;
   std::ostringstream paired;
   paired << "\nPaired, ID-DE against none over the same splits (a = ID-DE; lower is better; "
-            "Wilcoxon signed-rank, two-sided):\n\n| learner | metric | mean difference | ID-DE wins "
+            "Wilcoxon signed-rank, two-sided; R² enters as -R² so that lower is better there too):\n\n| learner | metric | mean difference | ID-DE wins "
             "| none wins | p |\n|---|---|---|---|---|---|\n";
   for (const std::string& learner : RegressorNames()) {
     PipelineConfig config = base;
@@ -153,7 +153,8 @@ int Run(const std::vector<std::string>& args) {
                                       std::string("compensated_mean_mm")}) {
       const PairedComparison c = CompareProtocols(r_idde, r_none, metric);
       comparisons.Set(metric, ToJson(c));
-      paired << "| " << learner << " | " << metric << " | " << F(c.mean_difference, 4) << " | "
+      const std::string label = metric == "residual_r2" ? "-R² (residual)" : metric;
+      paired << "| " << learner << " | " << label << " | " << F(c.mean_difference, 4) << " | "
              << c.wins_a << " | " << c.wins_b << " | " << F(c.wilcoxon.p_value, 4) << " |\n";
     }
     entry.Set("idde_vs_none", comparisons);
