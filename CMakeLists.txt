@@ -16,6 +16,7 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Ceres REQUIRED)
 find_package(NLopt REQUIRED)
+find_package(yaml-cpp REQUIRED)
 # Debian's xgboost-config.cmake includes a targets file the package does not ship, so the C API
 # library and libsvm (which has no CMake package) are found directly.
 find_library(IDCAL_XGBOOST_LIBRARY xgboost REQUIRED)

@@ -96,6 +96,33 @@ target_link_libraries(idcal_evaluation
   PUBLIC idcal::calibration idcal::diffusion idcal::regression idcal::tuning
   PRIVATE idcal_warnings)
 
+# idcal::report -- one table model (Markdown, CSV, LaTeX) and gnuplot figures.
+add_library(idcal_report
+  report/table.cc
+  report/figure.cc
+)
+add_library(idcal::report ALIAS idcal_report)
+target_link_libraries(idcal_report PUBLIC idcal::core PRIVATE idcal_warnings)
+
+# idcal::experiment -- YAML experiment configs (the only yaml-cpp user) and the `idcal run` runner.
+add_library(idcal_experiment
+  experiment/config_schema.cc
+  experiment/config_list_keys.cc
+  experiment/config_yaml.cc
+  experiment/config_loader.cc
+  experiment/config_docs.cc
+  experiment/runner.cc
+  experiment/report_writer.cc
+  experiment/figure_writer.cc
+)
+add_library(idcal::experiment ALIAS idcal_experiment)
+target_include_directories(idcal_experiment PRIVATE ${IDCAL_XGBOOST_INCLUDE_DIR}
+                                                    ${IDCAL_SVM_INCLUDE_DIR})
+target_link_libraries(idcal_experiment
+  PUBLIC idcal::evaluation idcal::report
+  PRIVATE yaml-cpp NLopt::nlopt ${IDCAL_SVM_LIBRARY} idcal_warnings)
+target_compile_definitions(idcal_experiment PRIVATE IDCAL_VERSION="${PROJECT_VERSION}")
+
 # The command-line front end: a library (so tests can drive it) and the `idcal` executable.
 add_library(idcal_cli
   cli/flags.cc
@@ -103,9 +130,10 @@ add_library(idcal_cli
   cli/compare_command.cc
   cli/calibration_report.cc
   cli/main_dispatch.cc
+  cli/run_command.cc
 )
 add_library(idcal::cli ALIAS idcal_cli)
-target_link_libraries(idcal_cli PUBLIC idcal::calibration PRIVATE idcal_warnings)
+target_link_libraries(idcal_cli PUBLIC idcal::calibration idcal::experiment PRIVATE idcal_warnings)
 target_compile_definitions(idcal_cli PRIVATE IDCAL_VERSION="${PROJECT_VERSION}")
 
 add_executable(idcal cli/main.cc)

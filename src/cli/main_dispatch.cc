@@ -22,6 +22,8 @@ const char kUsage[] =
     "commands:\n"
     "  calibrate   calibrate one kinematic error model on a pose file\n"
     "  compare     calibrate every model, in-sample and over random train/test splits\n"
+    "  run         run a YAML experiment (calibration, ID-DE, learners, tuning, ablations)\n"
+    "  config      describe the experiment config keys\n"
     "\n"
     "Run 'idcal <command> --help' for the flags of a command; 'idcal --version' for the version.\n"
     "Exit status: 0 success, 2 bad input (flags, data), 1 internal failure.\n";
@@ -48,6 +50,8 @@ int Main(const std::vector<std::string>& args, std::ostream& out, std::ostream& 
     }
     if (command == "calibrate") return RunCalibrate(rest, out);
     if (command == "compare") return RunCompare(rest, out);
+    if (command == "run") return RunRun(rest, out);
+    if (command == "config") return RunConfig(rest, out);
     err << "idcal: unknown command '" << command << "'\n\n" << kUsage;
     return kExitBadInput;
   } catch (const InputError& e) {

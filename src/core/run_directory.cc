@@ -150,4 +150,25 @@ void RunDirectory::Commit() {
   if (!old_path.empty()) fs::remove_all(old_path, ec);
 }
 
+std::string RunDirectory::CommitAsFailed(const std::string& message) noexcept {
+  if (!active_) return "";
+  try {
+    WriteFile("FAILED.txt", message + "\n");
+    for (int n = 0; n < 1000; ++n) {
+      const std::string target =
+          final_path_ + ".failed-" + std::to_string(::getpid()) + "-" + std::to_string(n);
+      if (Exists(target)) continue;
+      std::error_code ec;
+      fs::rename(staging_path_, target, ec);
+      if (ec) break;
+      active_ = false;
+      return target;
+    }
+  } catch (...) {
+  }
+  RemoveStaging();
+  active_ = false;
+  return "";
+}
+
 }  // namespace idcal

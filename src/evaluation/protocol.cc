@@ -165,7 +165,7 @@ TunedPipeline TunePipeline(const PipelineConfig& config, const TuningConfig& tun
 
 std::vector<std::string> MetricNames() {
   return {"compensated_mean_mm", "compensated_max_mm", "compensated_rms_mm", "geometric_mean_mm",
-          "geometric_max_mm",    "nominal_mean_mm",    "residual_mae",       "residual_mse",
+          "geometric_max_mm",    "nominal_mean_mm",    "nominal_max_mm",    "residual_mae",       "residual_mse",
           "residual_r2"};
 }
 
@@ -178,6 +178,7 @@ std::vector<double> ProtocolResult::Values(const std::string& metric) const {
     else if (metric == "geometric_mean_mm") out.push_back(s.geometric.mean_mm);
     else if (metric == "geometric_max_mm") out.push_back(s.geometric.max_mm);
     else if (metric == "nominal_mean_mm") out.push_back(s.nominal.mean_mm);
+    else if (metric == "nominal_max_mm") out.push_back(s.nominal.max_mm);
     else if (metric == "residual_mae") out.push_back(s.residual.mean_mae);
     else if (metric == "residual_mse") out.push_back(s.residual.mean_mse);
     else if (metric == "residual_r2") out.push_back(s.residual.mean_r2);
@@ -186,10 +187,25 @@ std::vector<double> ProtocolResult::Values(const std::string& metric) const {
   return out;
 }
 
+std::vector<GeometricStage> FitSplitGeometries(const PoseDataset& data,
+                                               const std::vector<TrainTestSplit>& splits,
+                                               const PipelineConfig& config, int num_threads) {
+  std::vector<GeometricStage> out(splits.size());
+  ParallelFor(static_cast<int>(splits.size()), num_threads, [&](int s) {
+    out[s] = GeometricStage::Fit(config, data.Subset(splits[s].train));
+  });
+  return out;
+}
+
 ProtocolResult RunProtocol(const PoseDataset& data, const std::vector<TrainTestSplit>& splits,
                            const PipelineConfig& config, const ProtocolOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   config.Validate();
+  if (options.geometries != nullptr && options.geometries->size() != splits.size()) {
+    throw std::invalid_argument("RunProtocol: " + std::to_string(options.geometries->size()) +
+                                " precomputed geometries for " + std::to_string(splits.size()) +
+                                " splits");
+  }
   if (options.leaky && options.tuning.method != "none") {
     throw InputError("the leaky ablation does not combine with tuning");
   }
@@ -228,7 +244,10 @@ ProtocolResult RunProtocol(const PoseDataset& data, const std::vector<TrainTestS
         split_config = tuned.config;
         out.tuned = tuned.summary.best_params;
       }
-      const FittedPipeline fitted = FittedPipeline::Fit(split_config, train);
+      const FittedPipeline fitted =
+          options.geometries != nullptr
+              ? FittedPipeline::FitWithGeometry(split_config, train, (*options.geometries)[s])
+              : FittedPipeline::Fit(split_config, train);
       out.prediction = fitted.Predict(test);
       out.training_rows = fitted.training_rows();
       target = fitted.TargetResiduals(test);
@@ -259,6 +278,7 @@ ProtocolResult RunProtocol(const PoseDataset& data, const std::vector<TrainTestS
     Eigen::MatrixXd nominal_test(split.test.size(), 3);
     for (size_t i = 0; i < split.test.size(); ++i) nominal_test.row(i) = nominal.row(split.test[i]);
     out.nominal = PositionErrorStats(nominal_test, test.measured);
+    out.nominal_positions = nominal_test;
     out.geometric = PositionErrorStats(out.prediction.geometric, test.measured);
     out.compensated = PositionErrorStats(out.prediction.compensated, test.measured);
     out.residual = EvaluateRegression(target, out.prediction.residual);

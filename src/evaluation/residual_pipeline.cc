@@ -99,9 +99,14 @@ Eigen::MatrixXd NominalPositions(const PoseDataset& data, const std::string& rob
 }
 
 FittedPipeline FittedPipeline::Fit(const PipelineConfig& config, const PoseDataset& train) {
+  return FitWithGeometry(config, train, GeometricStage::Fit(config, train));
+}
+
+FittedPipeline FittedPipeline::FitWithGeometry(const PipelineConfig& config,
+                                               const PoseDataset& train, GeometricStage geometry) {
   FittedPipeline fitted;
   fitted.config_ = config;
-  fitted.geometry_ = GeometricStage::Fit(config, train);
+  fitted.geometry_ = std::move(geometry);
   fitted.learner_ = MakePipelineLearner(config);
   fitted.training_rows_ = TrainWithDiffusion(config, train.q, fitted.geometry_.Residuals(train),
                                              fitted.learner_.get());

@@ -219,3 +219,26 @@ TEST_F(RunDirectoryTest, WriteFailureThrowsRuntimeError) {
 
 }  // namespace
 }  // namespace idcal
+
+namespace idcal {
+namespace {
+
+TEST(RunDirectoryFailed, PartialOutputIsKeptUnderAFailedName) {
+  const std::filesystem::path base =
+      std::filesystem::temp_directory_path() / ("idcal_failed_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(base);
+  const std::string final_path = (base / "run").string();
+  RunDirectory run = RunDirectory::Create(final_path, false);
+  run.WriteFile("metrics_partial.json", "{}");
+  const std::string failed = run.CommitAsFailed("learner crashed");
+  ASSERT_FALSE(failed.empty());
+  EXPECT_FALSE(std::filesystem::exists(final_path));  // never looks complete
+  EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(failed) / "FAILED.txt"));
+  EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(failed) / "metrics_partial.json"));
+  EXPECT_NE(failed.find(".failed-"), std::string::npos);
+  EXPECT_EQ(run.CommitAsFailed("again"), "");
+  std::filesystem::remove_all(base);
+}
+
+}  // namespace
+}  // namespace idcal

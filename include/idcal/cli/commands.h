@@ -25,6 +25,10 @@ int Main(const std::vector<std::string>& args, std::ostream& out, std::ostream& 
 int RunCalibrate(const std::vector<std::string>& args, std::ostream& out);
 // `idcal compare`: every model on one file, in-sample and over seeded random splits.
 int RunCompare(const std::vector<std::string>& args, std::ostream& out);
+// `idcal run CONFIG.yaml [--out DIR] [--force] [--set key=value ...]`.
+int RunRun(const std::vector<std::string>& args, std::ostream& out);
+// `idcal config [--describe | --markdown | --check FILE]`.
+int RunConfig(const std::vector<std::string>& args, std::ostream& out);
 
 // Flags shared by the calibration commands (--robot, --loss, --solver, --max-iterations, --fix,
 // --out, --force) and the options they select.

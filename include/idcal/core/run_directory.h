@@ -36,6 +36,12 @@ class RunDirectory {
   // committed. Afterwards the object is inert.
   void Commit();
 
+  // For a run that failed part-way: writes FAILED.txt (the message) into the staging directory and
+  // moves it to "<final_path>.failed-<pid>-<n>" (a fresh name), so the partial output stays for
+  // inspection but never looks like a complete run. Returns that path; never throws (returns ""
+  // and removes the staging directory if even this fails).
+  std::string CommitAsFailed(const std::string& message) noexcept;
+
   const std::string& final_path() const { return final_path_; }
   const std::string& staging_path() const { return staging_path_; }
   bool committed() const { return !active_; }

@@ -61,6 +61,9 @@ TunedPipeline TunePipeline(const PipelineConfig& config, const TuningConfig& tun
 
 struct ProtocolOptions {
   bool leaky = false;
+  // Geometric stages already fitted on each split's training rows (FitSplitGeometries), reused
+  // instead of calibrating again; must match `splits` and the configuration's geometry keys.
+  const std::vector<GeometricStage>* geometries = nullptr;
   TuningConfig tuning;
   int num_threads = 0;             // splits evaluated concurrently (0 = all cores)
   std::ostream* progress = nullptr;
@@ -75,6 +78,7 @@ struct SplitOutcome {
   RegressionMetrics residual;                  // residual prediction on the test poses
   PipelinePrediction prediction;
   Eigen::MatrixXd measured;
+  Eigen::MatrixXd nominal_positions;  // n x 3, the uncompensated robot (NominalPositions)
   ParamMap tuned;  // the tuned setting of this split (empty when not tuned)
 };
 
@@ -88,8 +92,13 @@ struct ProtocolResult {
 };
 
 // "compensated_mean_mm", "compensated_max_mm", "compensated_rms_mm", "geometric_mean_mm",
-// "geometric_max_mm", "nominal_mean_mm", "residual_mae", "residual_mse", "residual_r2".
+// "geometric_max_mm", "nominal_mean_mm", "nominal_max_mm", "residual_mae", "residual_mse", "residual_r2".
 std::vector<std::string> MetricNames();
+
+// Stage 1 of every split, fitted on its training rows, in parallel.
+std::vector<GeometricStage> FitSplitGeometries(const PoseDataset& data,
+                                               const std::vector<TrainTestSplit>& splits,
+                                               const PipelineConfig& config, int num_threads);
 
 // Runs the protocol. Each split is independent and seeded from its index, so results do not
 // depend on the thread count.

@@ -87,6 +87,10 @@ class FittedPipeline {
   // Fits every stage on `train` only. Throws InputError on bad configuration or data that the
   // mode needs but lacks (paper mode without residual columns).
   static FittedPipeline Fit(const PipelineConfig& config, const PoseDataset& train);
+  // The same with a geometric stage already fitted on `train` (shared across learners and
+  // ablation settings that only differ after stage 1).
+  static FittedPipeline FitWithGeometry(const PipelineConfig& config, const PoseDataset& train,
+                                        GeometricStage geometry);
 
   // Predictions for the poses of `data` (its q; in paper mode also its calibrated_* columns).
   PipelinePrediction Predict(const PoseDataset& data) const;

@@ -1,0 +1,50 @@
+// `idcal run`: executes an experiment config end to end and writes a new run directory:
+//   config.resolved.yaml  every key with its effective value
+//   provenance.json       git commit, seed, versions of idcal and its libraries, host, times,
+//                         command line
+//   metrics.json          protocol, nominal / geometric errors, one entry per learner and
+//                         variant (none | idde | tuned | leaky) with residual and compensated test
+//                         metrics (mean over splits, with "std"), and the ablation grid
+//   per_split.csv         every metric of every variant on every split
+//   predictions.csv       id, split, learner, variant, predicted residual, compensated and
+//                         measured position of every test pose
+//   tables/               Markdown, CSV and LaTeX tables;  figures/  PNG figures (gnuplot)
+// The directory appears complete or not at all; on an internal failure the partial output is
+// moved to "<dir>.failed-..." with FAILED.txt.
+#ifndef IDCAL_EXPERIMENT_RUNNER_H_
+#define IDCAL_EXPERIMENT_RUNNER_H_
+
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "idcal/experiment/experiment_config.h"
+
+namespace idcal {
+
+struct RunOptions {
+  std::string config_path;
+  std::vector<ConfigOverride> overrides;  // --set key=value
+  // Empty: results/<experiment>/<UTC time>[-n] under the current directory (a fresh name).
+  std::string out_dir;
+  bool force = false;                 // replace a non-empty out_dir
+  std::ostream* progress = nullptr;   // progress lines (stderr in the CLI)
+  std::string command_line;           // recorded in provenance.json
+};
+
+struct RunReport {
+  std::string run_dir;
+  double seconds = 0;
+  std::string summary;  // the main table as Markdown, for the terminal
+};
+
+// Throws InputError for a bad config or data (before anything is written) and rethrows internal
+// failures after moving the partial directory aside.
+RunReport RunExperiment(const RunOptions& options);
+
+// Parses "key=value" (the value is YAML). Throws InputError on a missing '='.
+ConfigOverride ParseSetArgument(const std::string& argument);
+
+}  // namespace idcal
+
+#endif  // IDCAL_EXPERIMENT_RUNNER_H_

@@ -1,0 +1,97 @@
+#include <iostream>
+
+#include "idcal/cli/commands.h"
+#include "idcal/core/error.h"
+#include "idcal/experiment/config_loader.h"
+#include "idcal/experiment/runner.h"
+
+namespace idcal {
+namespace cli {
+
+namespace {
+
+// Pulls every "--set K=V" / "--set=K=V" out of args (the flag may repeat).
+std::vector<ConfigOverride> TakeSetArguments(std::vector<std::string>* args) {
+  std::vector<ConfigOverride> overrides;
+  std::vector<std::string> rest;
+  for (size_t i = 0; i < args->size(); ++i) {
+    const std::string& a = (*args)[i];
+    if (a == "--set") {
+      if (i + 1 >= args->size()) throw InputError("idcal run: --set needs key=value");
+      overrides.push_back(ParseSetArgument((*args)[++i]));
+    } else if (a.rfind("--set=", 0) == 0) {
+      overrides.push_back(ParseSetArgument(a.substr(6)));
+    } else {
+      rest.push_back(a);
+    }
+  }
+  *args = rest;
+  return overrides;
+}
+
+}  // namespace
+
+int RunRun(const std::vector<std::string>& input, std::ostream& out) {
+  FlagSet flags("run",
+                "Runs a YAML experiment: geometric calibration, ID-DE, learners with and without\n"
+                "diffusion, tuning and ablations under a leak-free protocol; writes a new run\n"
+                "directory (results/<experiment>/<UTC time>/ unless --out) with the resolved\n"
+                "config, provenance, metrics.json, per-split results, predictions, tables and\n"
+                "figures. 'idcal config --describe' lists every key.");
+  flags.Add({"config", "FILE", "experiment config (also accepted as the first argument)", ""})
+      .Add({"out", "DIR", "run directory (must not exist or be empty unless --force)", ""})
+      .Add({"force", "", "replace DIR if it is not empty", ""})
+      .Add({"set", "KEY=VALUE", "override a key by its dotted path; repeatable "
+                                "(--set diffusion.mu=[0.98])", ""})
+      .Add({"quiet", "", "no progress lines on stderr", ""});
+  std::vector<std::string> args = input;
+  const std::vector<ConfigOverride> overrides = TakeSetArguments(&args);
+  std::string config_path;
+  if (!args.empty() && args[0].rfind("--", 0) != 0) {
+    config_path = args[0];
+    args.erase(args.begin());
+  }
+  flags.Parse(args);
+  if (flags.HelpRequested()) {
+    out << flags.Help();
+    return kExitOk;
+  }
+  if (flags.Has("config")) config_path = flags.Get("config");
+  if (config_path.empty()) throw InputError("idcal run: no config file given (see --help)");
+  RunOptions options;
+  options.config_path = config_path;
+  options.overrides = overrides;
+  options.out_dir = flags.Get("out");
+  options.force = flags.GetSwitch("force");
+  options.progress = flags.GetSwitch("quiet") ? nullptr : &std::cerr;
+  options.command_line = "idcal run " + config_path;
+  for (const ConfigOverride& o : overrides) options.command_line += " --set " + o.first + "=" + o.second;
+  const RunReport report = RunExperiment(options);
+  out << report.summary << "\nwrote " << report.run_dir << " (" << report.seconds << " s)\n";
+  return kExitOk;
+}
+
+int RunConfig(const std::vector<std::string>& args, std::ostream& out) {
+  FlagSet flags("config", "Documents the experiment config keys.");
+  flags.Add({"describe", "", "print every key: type, default, allowed values, description", ""})
+      .Add({"markdown", "", "print the key reference as Markdown (configs/README.md)", ""})
+      .Add({"check", "FILE", "load FILE (with --set overrides) and print the resolved config", ""});
+  std::vector<std::string> rest = args;
+  const std::vector<ConfigOverride> overrides = TakeSetArguments(&rest);
+  flags.Parse(rest);
+  if (flags.HelpRequested()) {
+    out << flags.Help();
+    return kExitOk;
+  }
+  if (flags.GetSwitch("markdown")) {
+    out << ConfigKeysMarkdown();
+  } else if (flags.Has("check")) {
+    out << ResolvedConfigYaml(LoadExperimentConfig(flags.Get("check"), overrides));
+  } else {
+    out << DescribeConfigKeys();
+  }
+  return kExitOk;
+}
+
+}  // namespace cli
+}  // namespace idcal

@@ -1,0 +1,174 @@
+// The figures of an experiment run: Fig. 4 (learners with and without ID-DE), Fig. 5 (ablation),
+// Fig. 6 (per-axis predicted vs measured residuals), Fig. 7 (per-axis errors before and after).
+#include <cmath>
+#include <set>
+
+#include "experiment_results.h"
+#include "idcal/core/error_stats.h"
+#include "idcal/report/figure.h"
+
+namespace idcal {
+namespace internal {
+namespace {
+
+const VariantResult* MainVariant(const ExperimentResults& results) {
+  for (const VariantResult& v : results.variants) {
+    if (v.variant == "idde") return &v;
+  }
+  return &results.variants.front();
+}
+
+// Learners (config order) x honest variants, bars = mean over splits, error bars = std.
+Figure LearnerBars(const ExperimentResults& results, const std::string& name,
+                   const std::string& metric, const std::string& y_label) {
+  BarChart chart;
+  std::vector<std::string> variants;
+  for (const VariantResult& v : results.variants) {
+    if (v.variant == "leaky") continue;
+    bool known = false;
+    for (const std::string& c : chart.categories) known |= c == v.learner;
+    if (!known) chart.categories.push_back(v.learner);
+    bool seen = false;
+    for (const std::string& s : variants) seen |= s == v.variant;
+    if (!seen) variants.push_back(v.variant);
+  }
+  for (const std::string& variant : variants) {
+    // A bar series needs a value for every learner (tuning may cover only some of them).
+    bool complete = true;
+    for (const std::string& learner : chart.categories) {
+      complete &= FindVariant(results, learner, variant) != nullptr;
+    }
+    if (!complete) continue;
+    BarSeries series;
+    series.label = variant == "none" ? "no diffusion" : variant == "idde" ? "ID-DE" : "tuned";
+    for (const std::string& learner : chart.categories) {
+      const MeanStd s = Summarize(FindVariant(results, learner, variant)->result.Values(metric));
+      series.values.push_back(s.mean);
+      series.errors.push_back(s.std);
+    }
+    chart.series.push_back(series);
+  }
+  Figure fig;
+  fig.name = name;
+  fig.title = "Residual learning on test poses (" + std::to_string(results.num_splits) +
+              " splits, leak-free): " + y_label;
+  fig.x_label = "learner";
+  fig.y_label = y_label;
+  fig.data = chart;
+  return fig;
+}
+
+Figure AblationFigure(const ExperimentResults& results) {
+  const double base = Summarize(results.ablation_baseline.Values("residual_mse")).mean;
+  const auto change = [&](const AblationCell& cell) {
+    return 100.0 * (Summarize(cell.result.Values("residual_mse")).mean - base) / base;
+  };
+  Figure fig;
+  fig.name = "fig5_ablation";
+  fig.title = results.ablation_learner + ": residual MSE change vs no diffusion [%]";
+  const auto& axes = results.config.ablation.axes;
+  if (axes.size() == 2) {
+    HeatMap map;
+    map.y_labels = axes[0].second;
+    map.x_labels = axes[1].second;
+    map.decimals = 1;
+    map.value_label = "MSE change [%]";
+    size_t k = 0;
+    for (size_t r = 0; r < axes[0].second.size(); ++r) {
+      std::vector<double> row;
+      for (size_t c = 0; c < axes[1].second.size(); ++c) row.push_back(change(results.ablation[k++]));
+      map.values.push_back(row);
+    }
+    fig.x_label = axes[1].first;
+    fig.y_label = axes[0].first;
+    fig.data = map;
+  } else {
+    BarChart chart;
+    BarSeries series;
+    series.label = "MSE change [%]";
+    for (const AblationCell& cell : results.ablation) {
+      std::string label;
+      for (const ConfigOverride& o : cell.overrides) label += (label.empty() ? "" : " ") + o.second;
+      chart.categories.push_back(label);
+      series.values.push_back(change(cell));
+    }
+    chart.series.push_back(series);
+    fig.x_label = "setting";
+    fig.y_label = "MSE change [%]";
+    fig.data = chart;
+  }
+  return fig;
+}
+
+Figure PredictedVsMeasured(const VariantResult& v) {
+  ScatterPanels panels;
+  const char* axes[3] = {"x", "y", "z"};
+  for (int a = 0; a < 3; ++a) {
+    ScatterPanel panel;
+    panel.title = std::string("residual ") + axes[a];
+    for (const SplitOutcome& s : v.result.splits) {
+      const Eigen::MatrixXd target = s.measured - s.prediction.geometric;
+      for (Eigen::Index i = 0; i < target.rows(); ++i) {
+        panel.measured.push_back(target(i, a));
+        panel.predicted.push_back(s.prediction.residual(i, a));
+      }
+    }
+    panels.panels.push_back(panel);
+  }
+  Figure fig;
+  fig.name = "fig6_predicted_vs_measured";
+  fig.title = v.learner + " (" + (v.variant == "idde" ? std::string("ID-DE") : v.variant) +
+              "): predicted vs measured residuals, test poses of every split";
+  fig.x_label = "measured residual [mm]";
+  fig.y_label = "predicted residual [mm]";
+  fig.data = panels;
+  return fig;
+}
+
+Figure AxisErrors(const VariantResult& v, bool maximum) {
+  BarChart chart;
+  chart.categories = {"x", "y", "z"};
+  const char* stages[3] = {"nominal", "geometric", "compensated"};
+  for (int stage = 0; stage < 3; ++stage) {
+    BarSeries series;
+    series.label = stages[stage];
+    for (int a = 0; a < 3; ++a) {
+      std::vector<double> per_split;
+      for (const SplitOutcome& s : v.result.splits) {
+        const Eigen::MatrixXd& p = stage == 0   ? s.nominal_positions
+                                   : stage == 1 ? s.prediction.geometric
+                                                : s.prediction.compensated;
+        const Eigen::ArrayXd e = (s.measured.col(a) - p.col(a)).array().abs();
+        per_split.push_back(maximum ? e.maxCoeff() : e.mean());
+      }
+      const MeanStd m = Summarize(per_split);
+      series.values.push_back(m.mean);
+      series.errors.push_back(m.std);
+    }
+    chart.series.push_back(series);
+  }
+  Figure fig;
+  fig.name = maximum ? "fig7_axis_errors_max" : "fig7_axis_errors";
+  fig.title = std::string("Per-axis ") + (maximum ? "maximum" : "mean") +
+              " absolute error on test poses, " + v.learner;
+  fig.x_label = "axis";
+  fig.y_label = std::string(maximum ? "max" : "mean") + " |error| [mm]";
+  fig.data = chart;
+  return fig;
+}
+
+}  // namespace
+
+void WriteFigures(const ExperimentResults& results, RunDirectory* run) {
+  RenderFigure(LearnerBars(results, "fig4_learners", "residual_mse", "residual MSE [mm^2]"), run);
+  RenderFigure(LearnerBars(results, "fig4_learners_mae", "residual_mae", "residual MAE [mm]"), run);
+  RenderFigure(LearnerBars(results, "fig4_learners_r2", "residual_r2", "residual R^2"), run);
+  if (!results.ablation.empty()) RenderFigure(AblationFigure(results), run);
+  const VariantResult& main = *MainVariant(results);
+  RenderFigure(PredictedVsMeasured(main), run);
+  RenderFigure(AxisErrors(main, false), run);
+  RenderFigure(AxisErrors(main, true), run);
+}
+
+}  // namespace internal
+}  // namespace idcal

@@ -1,0 +1,476 @@
+#include "idcal/experiment/config_loader.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <functional>
+#include <string>
+
+#include "idcal/core/error.h"
+#include "idcal/regression/regressor_factory.h"
+
+namespace idcal {
+namespace {
+
+ExperimentConfig Parse(const std::string& yaml, const std::vector<ConfigOverride>& overrides = {}) {
+  return ParseExperimentConfig(yaml, "test.yaml", overrides);
+}
+
+// Runs `parse`, which must throw an InputError at `line` / `field` whose message holds every
+// fragment.
+void ExpectInputError(const std::function<void()>& parse, int line, const std::string& field,
+                      const std::vector<std::string>& fragments,
+                      const std::string& file = "test.yaml") {
+  try {
+    parse();
+    ADD_FAILURE() << "no InputError (expected field '" << field << "')";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), file) << e.what();
+    EXPECT_EQ(e.line(), line) << e.what();
+    EXPECT_EQ(e.field(), field) << e.what();
+    for (const std::string& fragment : fragments) {
+      EXPECT_NE(e.message().find(fragment), std::string::npos)
+          << "'" << fragment << "' not in: " << e.what();
+    }
+  }
+}
+
+void ExpectParseError(const std::string& yaml, int line, const std::string& field,
+                      const std::vector<std::string>& fragments) {
+  ExpectInputError([&] { Parse(yaml); }, line, field, fragments);
+}
+
+const char kFullConfig[] = R"(experiment: full-run.1
+seed: 7
+threads: 2
+data:
+  train: data/a.csv
+  test: data/b.csv
+split: {kind: kfold, train_size: 42, train_fraction: 0.6, repeats: 3, folds: 4, shuffle: false}
+calibration: {model: cpc, robot: ur10e, loss: "huber:0.5"}
+residuals: {source: columns}
+diffusion: {enabled: false, membership: trapezoidal, skew: symmetric, mu: [0.97, 0.98],
+            samples: -1, weights: false, printed_eq7: true, plateau_fraction: 0.25}
+learners:
+  - {name: gbdt, n_estimators: 50, learning_rate: 0.2, max_depth: 2, loss: huber}
+  - name: svr
+    C: 1.0
+    epsilon: 1
+    standardize: true
+tuning:
+  method: grid
+  per_axis: false
+  inner_folds: 3
+  learners: [gbdt]
+  grid: {learner.max_depth: [2, 3], diffusion.samples: [0, 65], diffusion.membership: [normal]}
+  space:
+    - {key: learner.learning_rate, kind: continuous, lower: 0.01, upper: 0.3, log: true}
+    - {key: diffusion.membership, kind: choice, choices: [normal, triangular]}
+  algorithm: GN_CRS2_LM
+  max_evaluations: 40
+  local_algorithm: LN_BOBYQA
+  local_evaluations: 10
+ablation:
+  learner: svr
+  diffusion.mu: [[0.97], [0.98], 0.99]
+  diffusion.samples: [0, 20]
+outputs: {leaky_ablation: true, figures: false}
+)";
+
+TEST(ConfigLoader, EmptyConfigTakesTheStructDefaults) {
+  const ExperimentConfig config = Parse("");
+  const ExperimentConfig defaults;
+  EXPECT_EQ(config.source, "test.yaml");
+  EXPECT_EQ(config.experiment, defaults.experiment);
+  EXPECT_EQ(config.seed, 0u);
+  EXPECT_EQ(config.threads, 0);
+  EXPECT_EQ(config.data.train, defaults.data.train);
+  EXPECT_TRUE(config.data.test.empty());
+  EXPECT_EQ(config.split.kind, "repeated_random");
+  EXPECT_EQ(config.split.train_size, defaults.split.train_size);
+  EXPECT_EQ(config.calibration.model, "mcpc");
+  EXPECT_EQ(config.calibration.loss, "none");
+  EXPECT_EQ(config.residual_source, "calibration");
+  EXPECT_TRUE(config.diffusion.enabled);
+  EXPECT_EQ(config.diffusion.mu, std::vector<double>({0.99}));
+  EXPECT_EQ(config.diffusion.samples, 65);
+  ASSERT_EQ(config.learners.size(), 1u);
+  EXPECT_EQ(config.learners[0].name, "gbdt");
+  EXPECT_TRUE(config.learners[0].params.empty());
+  EXPECT_EQ(config.tuning.method, "none");
+  EXPECT_EQ(config.tuning.algorithm, "GN_DIRECT_L");
+  EXPECT_TRUE(config.tuning.local_algorithm.empty());
+  EXPECT_TRUE(config.ablation.axes.empty());
+  EXPECT_EQ(config.ablation.learner, "gbdt");
+  EXPECT_FALSE(config.outputs.leaky_ablation);
+  EXPECT_TRUE(config.outputs.figures);
+  // Sections given as null or {} mean the same.
+  EXPECT_EQ(ResolvedConfigYaml(Parse("split:\ndiffusion: {}\n")), ResolvedConfigYaml(config));
+}
+
+TEST(ConfigLoader, FullConfigFillsEveryStruct) {
+  const ExperimentConfig c = Parse(kFullConfig);
+  EXPECT_EQ(c.experiment, "full-run.1");
+  EXPECT_EQ(c.seed, 7u);
+  EXPECT_EQ(c.split.seed, 7u);
+  EXPECT_EQ(c.threads, 2);
+  EXPECT_EQ(c.data.train, "data/a.csv");
+  EXPECT_EQ(c.data.test, "data/b.csv");
+  EXPECT_EQ(c.split.kind, "kfold");
+  EXPECT_EQ(c.split.train_size, 42);
+  EXPECT_DOUBLE_EQ(c.split.train_fraction, 0.6);
+  EXPECT_EQ(c.split.repeats, 3);
+  EXPECT_EQ(c.split.folds, 4);
+  EXPECT_FALSE(c.split.shuffle);
+  EXPECT_EQ(c.calibration.model, "cpc");
+  EXPECT_EQ(c.calibration.robot, "ur10e");
+  EXPECT_EQ(c.calibration.loss, "huber:0.5");
+  EXPECT_EQ(c.residual_source, "columns");
+  EXPECT_FALSE(c.diffusion.enabled);
+  EXPECT_EQ(c.diffusion.membership, "trapezoidal");
+  EXPECT_EQ(c.diffusion.skew, "symmetric");
+  EXPECT_EQ(c.diffusion.mu, std::vector<double>({0.97, 0.98}));
+  EXPECT_EQ(c.diffusion.samples, -1);
+  EXPECT_FALSE(c.diffusion.weights);
+  EXPECT_TRUE(c.diffusion.printed_eq7);
+  EXPECT_DOUBLE_EQ(c.diffusion.plateau_fraction, 0.25);
+
+  ASSERT_EQ(c.learners.size(), 2u);
+  EXPECT_EQ(c.learners[0].name, "gbdt");
+  EXPECT_EQ(c.learners[0].line, 13);
+  EXPECT_EQ(*c.learners[0].params.Find("n_estimators"), ParamValue(50LL));
+  EXPECT_EQ(*c.learners[0].params.Find("learning_rate"), ParamValue(0.2));
+  EXPECT_EQ(*c.learners[0].params.Find("loss"), ParamValue(std::string("huber")));
+  EXPECT_EQ(c.learners[1].name, "svr");
+  EXPECT_EQ(c.learners[1].line, 14);
+  EXPECT_EQ(*c.learners[1].params.Find("C"), ParamValue(1.0));        // a number with a '.'
+  EXPECT_EQ(*c.learners[1].params.Find("epsilon"), ParamValue(1LL));  // an integer literal
+  EXPECT_EQ(*c.learners[1].params.Find("standardize"), ParamValue(true));
+
+  const ExperimentConfig::Tuning& t = c.tuning;
+  EXPECT_EQ(t.method, "grid");
+  EXPECT_EQ(t.inner_folds, 3);
+  EXPECT_EQ(t.learners, std::vector<std::string>({"gbdt"}));
+  ASSERT_EQ(t.grid.size(), 3u);
+  EXPECT_EQ(t.grid[0].first, "learner.max_depth");
+  EXPECT_EQ(t.grid[0].second, std::vector<ParamValue>({2LL, 3LL}));
+  EXPECT_EQ(t.grid[1].first, "diffusion.samples");
+  EXPECT_EQ(t.grid[2].second, std::vector<ParamValue>({std::string("normal")}));
+  ASSERT_EQ(t.space.size(), 2u);
+  EXPECT_EQ(t.space[0].key, "learner.learning_rate");
+  EXPECT_EQ(t.space[0].kind, "continuous");
+  EXPECT_DOUBLE_EQ(t.space[0].lower, 0.01);
+  EXPECT_DOUBLE_EQ(t.space[0].upper, 0.3);
+  EXPECT_TRUE(t.space[0].log);
+  EXPECT_EQ(t.space[1].kind, "choice");
+  EXPECT_EQ(t.space[1].choices, std::vector<std::string>({"normal", "triangular"}));
+  EXPECT_EQ(t.algorithm, "GN_CRS2_LM");
+  EXPECT_EQ(t.max_evaluations, 40);
+  EXPECT_EQ(t.local_algorithm, "LN_BOBYQA");
+  EXPECT_EQ(t.local_evaluations, 10);
+
+  EXPECT_EQ(c.ablation.learner, "svr");
+  ASSERT_EQ(c.ablation.axes.size(), 2u);
+  EXPECT_EQ(c.ablation.axes[0].first, "diffusion.mu");
+  EXPECT_EQ(c.ablation.axes[0].second, std::vector<std::string>({"[0.97]", "[0.98]", "0.99"}));
+  EXPECT_EQ(c.ablation.axes[1].first, "diffusion.samples");
+  EXPECT_EQ(c.ablation.axes[1].second, std::vector<std::string>({"0", "20"}));
+  EXPECT_TRUE(c.outputs.leaky_ablation);
+  EXPECT_FALSE(c.outputs.figures);
+}
+
+TEST(ConfigLoader, ASingleMembershipValueIsAOneElementList) {
+  EXPECT_EQ(Parse("diffusion: {mu: 0.95}").diffusion.mu, std::vector<double>({0.95}));
+}
+
+TEST(ConfigLoader, UnknownKeysListTheValidOnesAtTheirLevel) {
+  ExpectParseError("experiment: a\nfoo: 1\n", 2, "foo",
+                   {"unknown key 'foo'", "valid: experiment, seed, threads, data, split"});
+  ExpectParseError(
+      "split:\n  kind: kfold\n  kindd: 3\n", 3, "split.kindd",
+      {"unknown key 'kindd'", "valid: kind, train_size, train_fraction, repeats, folds, shuffle"});
+  ExpectParseError("tuning:\n  space:\n    - {key: learner.C, lowr: 1}\n", 3,
+                   "tuning.space[0].lowr", {"valid: key, kind, lower, upper, log, choices"});
+  ExpectParseError("seed: 1\nseed: 2\n", 2, "seed", {"given twice"});
+}
+
+TEST(ConfigLoader, WrongTypesSayWhatWasExpected) {
+  ExpectParseError("seed: abc\n", 1, "seed", {"expected an integer", "'abc'"});
+  ExpectParseError("threads: 1.5\n", 1, "threads", {"expected an integer"});
+  ExpectParseError("diffusion:\n  enabled: 3\n", 2, "diffusion.enabled",
+                   {"expected true or false"});
+  ExpectParseError("split: 5\n", 1, "split", {"expected a map"});
+  ExpectParseError("data: {train: [a, b]}\n", 1, "data.train", {"expected a path", "got a list"});
+  ExpectParseError("split:\n  train_fraction: half\n", 2, "split.train_fraction",
+                   {"expected a number"});
+  ExpectParseError("learners: {name: gbdt}\n", 1, "learners", {"expected a list"});
+  ExpectParseError("\n\nlearners:\n  - gbdt\n", 4, "learners[0]", {"expected a map"});
+  ExpectParseError("seed:\n", 1, "seed", {"got null"});
+  ExpectParseError("experiment:\n", 1, "experiment", {"expected a name, got null"});
+}
+
+TEST(ConfigLoader, OutOfBoundsNumbersGiveTheBounds) {
+  ExpectParseError("threads: 300\n", 1, "threads", {"300", "[0, 256]"});
+  ExpectParseError("seed: -1\n", 1, "seed", {">= 0"});
+  ExpectParseError("split: {train_fraction: 1.5}\n", 1, "split.train_fraction", {"(0, 1)"});
+  ExpectParseError("diffusion:\n  mu: [0.9,\n       1.2]\n", 3, "diffusion.mu[1]", {"(0, 1)"});
+  ExpectParseError("tuning: {inner_folds: 1}\n", 1, "tuning.inner_folds", {"[2, 50]"});
+}
+
+TEST(ConfigLoader, BadChoicesListTheChoices) {
+  ExpectParseError("calibration:\n  model: foo\n", 2, "calibration.model",
+                   {"'foo'", "valid: dh, mdh, poe, cpc, mcpc, none"});
+  ExpectParseError("split: {kind: bootstrap}", 1, "split.kind", {"repeated_random, kfold"});
+  ExpectParseError("experiment: a/b\n", 1, "experiment", {"letters, digits"});
+}
+
+TEST(ConfigLoader, UnknownLearnerListsTheRegressors) {
+  std::string all;
+  for (const std::string& name : RegressorNames()) all += (all.empty() ? "" : ", ") + name;
+  ExpectParseError("learners:\n  - {name: gbdt}\n  - {name: boost}\n", 3, "learners[1].name",
+                   {"'boost'", all});
+  ExpectParseError("learners: []\n", 1, "learners", {"at least one learner"});
+  ExpectParseError("learners:\n  - {C: 1}\n", 2, "learners[0]", {"missing required key 'name'"});
+  ExpectParseError("learners:\n  - {name: svr}\n  - {name: svr}\n", 3, "learners[1]",
+                   {"listed twice", "line 2"});
+}
+
+TEST(ConfigLoader, BadLearnerParametersCarryTheEntrysLine) {
+  ExpectParseError("seed: 1\nlearners:\n  - name: gbdt\n    max_depth: -1\n", 3, "learners[0]",
+                   {"gbdt", "max_depth"});
+  ExpectParseError("learners:\n  - {name: svr, gamma_typo: 1}\n", 2, "learners[0]", {"gamma_typo"});
+  ExpectParseError("learners:\n  - {name: svr, C: [1, 2]}\n", 2, "learners[0].C",
+                   {"expected a single value"});
+}
+
+TEST(ConfigLoader, LossIsCheckedByParseLossSpec) {
+  ExpectParseError("calibration:\n  loss: huber:-1\n", 2, "calibration.loss",
+                   {"not a positive number"});
+  ExpectParseError("calibration: {loss: tukey}\n", 1, "calibration.loss", {"unknown kind"});
+}
+
+TEST(ConfigLoader, YamlSyntaxErrorsAndMissingFilesAreInputErrors) {
+  ExpectParseError("seed: 0\nsplit: [1, 2\nthreads: 1\n", 3, "", {"YAML syntax error"});
+  ExpectParseError("- 1\n- 2\n", 1, "", {"expected a map"});
+  ExpectInputError([] { LoadExperimentConfig("/nonexistent/idcal.yaml"); }, 0, "", {"cannot open"},
+                   "/nonexistent/idcal.yaml");
+}
+
+TEST(ConfigLoader, ChecksAcrossKeys) {
+  ExpectParseError("split:\n  kind: holdout\n", 2, "split.kind", {"needs data.test"});
+  ExpectParseError("learners: [{name: gbdt}]\ntuning:\n  learners: [svr]\n", 3, "tuning.learners",
+                   {"'svr' is not among the configured learners (gbdt)"});
+  ExpectParseError("tuning:\n  method: grid\n", 2, "tuning.method", {"non-empty tuning.grid"});
+  ExpectParseError("tuning:\n  method: grid\n  grid: {learner.nonsense: [1]}\n", 3,
+                   "tuning.grid.learner.nonsense", {"value 1", "nonsense"});
+  ExpectParseError("tuning:\n  method: grid\n  grid:\n    learner.max_depth: [2, -3]\n", 4,
+                   "tuning.grid.learner.max_depth", {"value -3"});
+  ExpectParseError("tuning:\n  method: grid\n  grid: {diffusion.mu: [2.0]}\n", 3,
+                   "tuning.grid.diffusion.mu", {"(0, 1)"});
+  ExpectParseError("tuning:\n  grid: {foo: [1]}\n", 2, "tuning.grid.foo", {"learner.<parameter>"});
+  ExpectParseError(
+      "tuning:\n  method: nlopt\n  space:\n    - {key: learner.learning_rate, lower: 0.1, upper: "
+      "5}\n",
+      4, "tuning.space[0]", {"learning_rate = 5"});
+  ExpectParseError("tuning:\n  space:\n    - {key: learner.C, kind: choice}\n", 3,
+                   "tuning.space[0]", {"needs `choices`"});
+  ExpectParseError("tuning: {method: nlopt, per_axis: true, space: [{key: learner.C}]}\n", 1,
+                   "tuning.per_axis", {"needs method 'grid'"});
+  ExpectParseError("tuning:\n  algorithm: GD_STOGO\n", 2, "tuning.algorithm", {"derivative-free"});
+}
+
+TEST(ConfigLoader, OverridesReplaceOrCreateKeysBeforeValidation) {
+  const std::string base = "experiment: base\nlearners:\n  - {name: gbdt}\n  - {name: svr}\n";
+  const ExperimentConfig c = Parse(base, {{"data.test", "other.csv"},
+                                          {"diffusion.mu", "[0.98]"},
+                                          {"learners", "[{name: svr, C: 2.0}]"},
+                                          {"seed", "3"},
+                                          {"seed", "4"},
+                                          {"tuning.grid.learner.C", "[1, 2]"}});
+  EXPECT_EQ(c.data.test, "other.csv");
+  EXPECT_EQ(c.data.train, ExperimentConfig().data.train);  // siblings keep their defaults
+  EXPECT_EQ(c.diffusion.mu, std::vector<double>({0.98}));
+  ASSERT_EQ(c.learners.size(), 1u);
+  EXPECT_EQ(c.learners[0].name, "svr");
+  EXPECT_EQ(*c.learners[0].params.Find("C"), ParamValue(2.0));
+  EXPECT_EQ(c.seed, 4u);  // the last override wins
+  ASSERT_EQ(c.tuning.grid.size(), 1u);
+  EXPECT_EQ(c.tuning.grid[0].first, "learner.C");
+  // A key added to a section of the file keeps the section's other keys.
+  const ExperimentConfig added = Parse("data: {train: x.csv}\n", {{"data.test", "y.csv"}});
+  EXPECT_EQ(added.data.train, "x.csv");
+  EXPECT_EQ(added.data.test, "y.csv");
+  // A section given as a scalar in the file is replaced by the override's map.
+  EXPECT_EQ(Parse("split: 3\n", {{"split.kind", "kfold"}}).split.kind, "kfold");
+  // An override may make an invalid file valid.
+  EXPECT_EQ(Parse("threads: 999\n", {{"threads", "4"}}).threads, 4);
+  // data.test back to null.
+  EXPECT_TRUE(Parse("data: {test: x.csv}\n", {{"data.test", "null"}}).data.test.empty());
+}
+
+TEST(ConfigLoader, OverrideErrorsNameTheOverride) {
+  ExpectInputError(
+      [] {
+        Parse("", {{"foo.bar", "1"}});
+      },
+      0, "--set foo.bar", {"unknown key 'foo.bar'", "valid: experiment, seed", "diffusion.mu"});
+  ExpectInputError(
+      [] {
+        Parse("threads: 2\n", {{"threads", "999"}});
+      },
+      0, "--set threads", {"[0, 256]"});
+  ExpectInputError(
+      [] {
+        Parse("", {{"learners", "[{name: svr, C: -1}]"}});
+      },
+      0, "--set learners", {"learners[0]: ", "'C'"});
+  ExpectInputError(
+      [] {
+        Parse("", {{"split", "{kindd: 1}"}});
+      },
+      0, "--set split", {"split.kindd", "unknown key"});
+  ExpectInputError(
+      [] {
+        Parse("", {{"diffusion.mu", "[0.9"}});
+      },
+      0, "--set diffusion.mu", {"YAML syntax error"});
+}
+
+TEST(ConfigLoader, AblationAxesAreCheckedAsOverrides) {
+  const ExperimentConfig c = Parse(
+      "ablation:\n  diffusion.samples: [0, 20]\n  learners: [[{name: svr}], [{name: mlp}]]\n");
+  ASSERT_EQ(c.ablation.axes.size(), 2u);
+  EXPECT_EQ(c.ablation.learner, "gbdt");
+  EXPECT_EQ(c.ablation.axes[1].first, "learners");
+  EXPECT_EQ(c.ablation.axes[1].second,
+            std::vector<std::string>({"[{name: svr}]", "[{name: mlp}]"}));
+  // A whole section may be an axis.
+  EXPECT_EQ(Parse("ablation: {split: [{kind: kfold}, {kind: loo}]}").ablation.axes[0].second[1],
+            "{kind: loo}");
+  // Quoted strings stay strings in the kept text.
+  EXPECT_EQ(Parse("ablation: {experiment: ['1.5']}").ablation.axes[0].second[0], "\"1.5\"");
+
+  ExpectParseError("ablation:\n  foo.bar: [1]\n", 2, "ablation.foo.bar",
+                   {"unknown ablation axis 'foo.bar'"});
+  ExpectParseError("ablation:\n  learner: gbdt\n  diffusion.mu: [[0.97], [1.5]]\n", 3,
+                   "ablation.diffusion.mu", {"value [1.5]", "diffusion.mu[0]", "(0, 1)"});
+  ExpectParseError("ablation:\n  diffusion.samples: 20\n", 2, "ablation.diffusion.samples",
+                   {"expected a list"});
+  ExpectParseError("ablation:\n  ablation.learner: [svr]\n", 2, "ablation.ablation.learner",
+                   {"unknown ablation axis"});
+  ExpectParseError("ablation:\n  learners[].name: [svr]\n", 2, "ablation.learners[].name",
+                   {"unknown ablation axis"});
+  ExpectParseError("ablation: {learner: foo}\n", 1, "ablation.learner", {"valid: gbdt"});
+  // Axis values are checked with the rest of the file: samples over the bounds fail.
+  ExpectParseError("ablation:\n  diffusion.samples: [0, -5]\n", 2, "ablation.diffusion.samples",
+                   {"value -5", "[-1, 1000000]"});
+}
+
+// Every field of two configs (but the source file and the learners' lines) must agree.
+void ExpectSameConfig(const ExperimentConfig& a, const ExperimentConfig& b) {
+  EXPECT_EQ(a.experiment, b.experiment);
+  EXPECT_EQ(a.seed, b.seed);
+  EXPECT_EQ(a.threads, b.threads);
+  EXPECT_EQ(a.data.train, b.data.train);
+  EXPECT_EQ(a.data.test, b.data.test);
+  EXPECT_EQ(a.split.kind, b.split.kind);
+  EXPECT_EQ(a.split.train_size, b.split.train_size);
+  EXPECT_EQ(a.split.train_fraction, b.split.train_fraction);
+  EXPECT_EQ(a.split.repeats, b.split.repeats);
+  EXPECT_EQ(a.split.folds, b.split.folds);
+  EXPECT_EQ(a.split.shuffle, b.split.shuffle);
+  EXPECT_EQ(a.split.seed, b.split.seed);
+  EXPECT_EQ(a.calibration.model, b.calibration.model);
+  EXPECT_EQ(a.calibration.robot, b.calibration.robot);
+  EXPECT_EQ(a.calibration.loss, b.calibration.loss);
+  EXPECT_EQ(a.residual_source, b.residual_source);
+  EXPECT_EQ(a.diffusion.enabled, b.diffusion.enabled);
+  EXPECT_EQ(a.diffusion.membership, b.diffusion.membership);
+  EXPECT_EQ(a.diffusion.skew, b.diffusion.skew);
+  EXPECT_EQ(a.diffusion.mu, b.diffusion.mu);
+  EXPECT_EQ(a.diffusion.samples, b.diffusion.samples);
+  EXPECT_EQ(a.diffusion.weights, b.diffusion.weights);
+  EXPECT_EQ(a.diffusion.printed_eq7, b.diffusion.printed_eq7);
+  EXPECT_EQ(a.diffusion.plateau_fraction, b.diffusion.plateau_fraction);
+  ASSERT_EQ(a.learners.size(), b.learners.size());
+  for (size_t i = 0; i < a.learners.size(); ++i) {
+    EXPECT_EQ(a.learners[i].name, b.learners[i].name);
+    EXPECT_EQ(a.learners[i].params.values(), b.learners[i].params.values());
+  }
+  EXPECT_EQ(a.tuning.method, b.tuning.method);
+  EXPECT_EQ(a.tuning.per_axis, b.tuning.per_axis);
+  EXPECT_EQ(a.tuning.inner_folds, b.tuning.inner_folds);
+  EXPECT_EQ(a.tuning.learners, b.tuning.learners);
+  EXPECT_EQ(a.tuning.grid, b.tuning.grid);
+  ASSERT_EQ(a.tuning.space.size(), b.tuning.space.size());
+  for (size_t i = 0; i < a.tuning.space.size(); ++i) {
+    EXPECT_EQ(a.tuning.space[i].key, b.tuning.space[i].key);
+    EXPECT_EQ(a.tuning.space[i].kind, b.tuning.space[i].kind);
+    EXPECT_EQ(a.tuning.space[i].lower, b.tuning.space[i].lower);
+    EXPECT_EQ(a.tuning.space[i].upper, b.tuning.space[i].upper);
+    EXPECT_EQ(a.tuning.space[i].log, b.tuning.space[i].log);
+    EXPECT_EQ(a.tuning.space[i].choices, b.tuning.space[i].choices);
+  }
+  EXPECT_EQ(a.tuning.algorithm, b.tuning.algorithm);
+  EXPECT_EQ(a.tuning.max_evaluations, b.tuning.max_evaluations);
+  EXPECT_EQ(a.tuning.local_algorithm, b.tuning.local_algorithm);
+  EXPECT_EQ(a.tuning.local_evaluations, b.tuning.local_evaluations);
+  EXPECT_EQ(a.ablation.axes, b.ablation.axes);
+  EXPECT_EQ(a.ablation.learner, b.ablation.learner);
+  EXPECT_EQ(a.outputs.leaky_ablation, b.outputs.leaky_ablation);
+  EXPECT_EQ(a.outputs.figures, b.outputs.figures);
+}
+
+TEST(ConfigLoader, ResolvedYamlReadsBackToTheSameConfig) {
+  for (const std::string& yaml :
+       {std::string(), std::string(kFullConfig),
+        std::string("experiment: '1.5'\ndata: {train: 'true'}\n"
+                    "learners: [{name: gbdt, loss: huber, learning_rate: 1.0, n_estimators: 10}]\n"
+                    "diffusion: {mu: [0.5, 0.123456789012345]}\n"
+                    "ablation: {experiment: ['2', x], split.train_fraction: [0.5]}\n")}) {
+    const ExperimentConfig config = Parse(yaml);
+    const std::string resolved = ResolvedConfigYaml(config);
+    const ExperimentConfig again = ParseExperimentConfig(resolved, "resolved.yaml");
+    ExpectSameConfig(config, again);
+    // The same text but for the first line, a comment naming the source.
+    const std::string text_again = ResolvedConfigYaml(again);
+    EXPECT_EQ(text_again.substr(text_again.find('\n')), resolved.substr(resolved.find('\n')));
+  }
+  const std::string resolved = ResolvedConfigYaml(Parse(""));
+  EXPECT_NE(resolved.find("test: null"), std::string::npos) << resolved;
+  EXPECT_NE(resolved.find("learners: [{name: gbdt}]"), std::string::npos) << resolved;
+}
+
+TEST(ConfigLoader, DescriptionsMentionEveryKeyAndLearner) {
+  const std::string text = DescribeConfigKeys();
+  const std::string markdown = ConfigKeysMarkdown();
+  const std::vector<std::string> paths = ConfigKeyPaths();
+  EXPECT_GT(paths.size(), 50u);
+  for (const std::string& path : paths) {
+    EXPECT_NE(text.find(path), std::string::npos) << path;
+    EXPECT_NE(markdown.find("`" + path + "`"), std::string::npos) << path;
+  }
+  for (const std::string& name : RegressorNames()) {
+    EXPECT_NE(text.find("learner " + name + ":"), std::string::npos) << name;
+    EXPECT_NE(markdown.find("### `" + name + "`"), std::string::npos) << name;
+    for (const ParamSpec& spec : DescribeRegressor(name)) {
+      EXPECT_NE(markdown.find("| `" + spec.name + "` |"), std::string::npos) << spec.name;
+    }
+  }
+  EXPECT_NE(text.find("[0, 256]"), std::string::npos);
+  EXPECT_EQ(markdown.rfind("# Experiment configuration\n", 0), 0u);
+}
+
+TEST(ConfigLoader, ShippedConfigsLoad) {
+  const std::filesystem::path dir = std::filesystem::path(IDCAL_SOURCE_DIR) / "configs";
+  int count = 0;
+  for (const auto& file : std::filesystem::directory_iterator(dir)) {
+    if (file.path().extension() != ".yaml") continue;
+    ++count;
+    EXPECT_NO_THROW(LoadExperimentConfig(file.path().string())) << file.path();
+  }
+  EXPECT_GT(count, 0);
+}
+
+}  // namespace
+}  // namespace idcal

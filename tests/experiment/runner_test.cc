@@ -1,0 +1,182 @@
+// End-to-end runs of tiny YAML experiments through RunExperiment and `idcal run`.
+#include "idcal/experiment/runner.h"
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "idcal/cli/commands.h"
+#include "idcal/core/error.h"
+
+namespace idcal {
+namespace {
+
+namespace fs = std::filesystem;
+
+class RunnerTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("idcal_runner_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string WriteConfig(const std::string& text) {
+    const fs::path path = dir_ / "config.yaml";
+    std::ofstream(path) << text;
+    return path.string();
+  }
+  static std::string Slurp(const fs::path& path) {
+    std::ifstream in(path);
+    std::stringstream buffer;
+    buffer << in.rdbuf();
+    return buffer.str();
+  }
+  std::string Config(const std::string& extra = "") const {
+    return "experiment: tiny\nseed: 3\nthreads: 2\n"
+           "data: {train: " + std::string(IDCAL_SOURCE_DIR) + "/data/ur10/ur10_laser_tracker.csv}\n"
+           "split: {kind: repeated_random, train_size: 42, repeats: 3}\n"
+           "calibration: {model: mdh}\n"
+           "diffusion: {mu: [0.99], samples: 20}\n"
+           "learners:\n  - {name: gbdt, n_estimators: 20}\n  - {name: bayesian_ridge}\n" + extra;
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(RunnerTest, WritesACompleteRunDirectory) {
+  RunOptions options;
+  options.config_path = WriteConfig(Config(
+      "ablation:\n  learner: gbdt\n  diffusion.mu: [[0.98], [0.99]]\n  diffusion.samples: [0, 20]\n"
+      "outputs: {leaky_ablation: true, figures: true}\n"));
+  options.out_dir = (dir_ / "run").string();
+  const RunReport report = RunExperiment(options);
+  EXPECT_EQ(report.run_dir, options.out_dir);
+  const fs::path run = options.out_dir;
+  for (const char* name :
+       {"config.resolved.yaml", "provenance.json", "metrics.json", "per_split.csv",
+        "predictions.csv", "tables/learners.md", "tables/learners.csv", "tables/learners.tex",
+        "tables/idde_effect.md", "tables/per_axis_errors.md", "tables/ablation_mse.md",
+        "tables/leaky_ablation.md", "figures/fig4_learners.png", "figures/fig5_ablation.png",
+        "figures/fig6_predicted_vs_measured.png", "figures/fig7_axis_errors.png"}) {
+    EXPECT_TRUE(fs::exists(run / name)) << name;
+  }
+  const std::string metrics = Slurp(run / "metrics.json");
+  for (const char* key : {"\"experiment\": \"tiny\"", "\"kind\": \"repeated_random\"",
+                          "\"splits\": 3", "\"nominal\"", "\"geometric\"", "\"model\": \"mdh\"",
+                          "\"name\": \"gbdt\"", "\"diffusion\": true", "\"residual\"", "\"mae\"",
+                          "\"r2\"", "\"compensated\"", "\"mean_mm\"", "\"rms_mm\"", "\"max_mm_std\"",
+                          "\"leaky\": true", "LEAKY ABLATION", "\"ablation\""}) {
+    EXPECT_NE(metrics.find(key), std::string::npos) << key;
+  }
+  // 2 learners x (none, idde, leaky) x 3 splits x 18 test poses.
+  const std::string predictions = Slurp(run / "predictions.csv");
+  EXPECT_EQ(std::count(predictions.begin(), predictions.end(), '\n'), 1 + 2 * 3 * 3 * 18);
+  const std::string provenance = Slurp(run / "provenance.json");
+  for (const char* key : {"git_commit", "\"seed\": 3", "ceres", "xgboost", "host", "start_utc"}) {
+    EXPECT_NE(provenance.find(key), std::string::npos) << key;
+  }
+  EXPECT_NE(Slurp(run / "config.resolved.yaml").find("samples: 20"), std::string::npos);
+  EXPECT_NE(report.summary.find("gbdt"), std::string::npos);
+}
+
+TEST_F(RunnerTest, SameSeedSameNumbersAndOverridesApply) {
+  RunOptions a;
+  a.config_path = WriteConfig(Config("outputs: {figures: false}\n"));
+  a.out_dir = (dir_ / "a").string();
+  RunExperiment(a);
+  RunOptions b = a;
+  b.out_dir = (dir_ / "b").string();
+  RunExperiment(b);
+  EXPECT_EQ(Slurp(fs::path(a.out_dir) / "per_split.csv"), Slurp(fs::path(b.out_dir) / "per_split.csv"));
+  RunOptions c = a;
+  c.out_dir = (dir_ / "c").string();
+  c.overrides = {{"diffusion.samples", "40"}, {"learners", "[{name: bayesian_ridge}]"}};
+  RunExperiment(c);
+  const std::string resolved = Slurp(fs::path(c.out_dir) / "config.resolved.yaml");
+  EXPECT_NE(resolved.find("samples: 40"), std::string::npos) << resolved;
+  EXPECT_EQ(Slurp(fs::path(c.out_dir) / "metrics.json").find("\"name\": \"gbdt\""), std::string::npos);
+}
+
+TEST_F(RunnerTest, BadConfigOrDataWritesNothing) {
+  RunOptions options;
+  options.out_dir = (dir_ / "run").string();
+  options.config_path = WriteConfig(Config("diffusion: {mu: [1.5]}\n"));
+  EXPECT_THROW(RunExperiment(options), InputError);
+  options.config_path = WriteConfig(
+      "data: {train: " + (dir_ / "missing.csv").string() + "}\n");
+  EXPECT_THROW(RunExperiment(options), InputError);
+  options.config_path = WriteConfig(Config());
+  options.overrides = {{"learners", "[{name: knn}]"}};
+  EXPECT_THROW(RunExperiment(options), InputError);
+  EXPECT_FALSE(fs::exists(options.out_dir));
+  EXPECT_THROW(ParseSetArgument("novalue"), InputError);
+}
+
+TEST_F(RunnerTest, NeverOverwritesAnEarlierRun) {
+  RunOptions options;
+  options.config_path = WriteConfig(Config("outputs: {figures: false}\n"));
+  options.out_dir = (dir_ / "run").string();
+  RunExperiment(options);
+  const std::string first = Slurp(fs::path(options.out_dir) / "metrics.json");
+  EXPECT_THROW(RunExperiment(options), InputError);
+  EXPECT_EQ(Slurp(fs::path(options.out_dir) / "metrics.json"), first);
+}
+
+TEST_F(RunnerTest, CommandLineExitStatuses) {
+  const std::string config = WriteConfig(Config("outputs: {figures: false}\n"));
+  std::ostringstream out, err;
+  EXPECT_EQ(cli::Main({"run", config, "--out", (dir_ / "ok").string(), "--quiet",
+                       "--set", "split.repeats=2"},
+                      out, err),
+            0)
+      << err.str();
+  EXPECT_NE(out.str().find("wrote"), std::string::npos);
+  EXPECT_EQ(cli::Main({"run", config, "--out", (dir_ / "bad").string(), "--set", "nosuch.key=1"},
+                      out, err),
+            2);
+  EXPECT_NE(err.str().find("nosuch"), std::string::npos) << err.str();
+  EXPECT_FALSE(fs::exists(dir_ / "bad"));
+  std::ostringstream describe;
+  EXPECT_EQ(cli::Main({"config", "--describe"}, describe, err), 0);
+  EXPECT_NE(describe.str().find("diffusion.membership"), std::string::npos);
+}
+
+TEST(ConfigReadme, MatchesTheKeyDeclarations) {
+  std::ostringstream generated, err;
+  ASSERT_EQ(cli::Main({"config", "--markdown"}, generated, err), 0);
+  std::ifstream in(std::string(IDCAL_SOURCE_DIR) + "/configs/README.md");
+  std::stringstream committed;
+  committed << in.rdbuf();
+  EXPECT_EQ(committed.str(), generated.str())
+      << "configs/README.md is out of date: run `build/idcal config --markdown > configs/README.md`";
+}
+
+}  // namespace
+}  // namespace idcal
+
+#include "idcal/experiment/config_loader.h"
+
+namespace idcal {
+namespace {
+
+TEST(ShippedConfigs, EveryConfigLoads) {
+  int count = 0;
+  for (const auto& entry :
+       std::filesystem::directory_iterator(std::string(IDCAL_SOURCE_DIR) + "/configs")) {
+    if (entry.path().extension() != ".yaml") continue;
+    ++count;
+    EXPECT_NO_THROW(LoadExperimentConfig(entry.path().string())) << entry.path();
+  }
+  EXPECT_GE(count, 5);
+}
+
+}  // namespace
+}  // namespace idcal
