@@ -34,6 +34,31 @@ endif()
 add_subdirectory(src)
 add_subdirectory(experiments)
 
+# Install and export: find_package(idcal) gives idcal::core, idcal::kinematics, ...,
+# idcal::experiment (static libraries with their dependencies) and the idcal executable.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+set(IDCAL_EXPORTED_LIBRARIES core kinematics calibration diffusion regression tuning evaluation
+                             report experiment cli)
+set(IDCAL_INSTALL_TARGETS idcal idcal_warnings)
+foreach(lib ${IDCAL_EXPORTED_LIBRARIES})
+  set_target_properties(idcal_${lib} PROPERTIES EXPORT_NAME ${lib})
+  list(APPEND IDCAL_INSTALL_TARGETS idcal_${lib})
+endforeach()
+set_target_properties(idcal_warnings PROPERTIES EXPORT_NAME warnings)
+install(TARGETS ${IDCAL_INSTALL_TARGETS} EXPORT idcalTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY include/idcal DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT idcalTargets NAMESPACE idcal:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/idcal)
+configure_package_config_file(cmake/idcalConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/idcalConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/idcal)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/idcalConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/idcalConfig.cmake ${PROJECT_BINARY_DIR}/idcalConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/idcal)
+
 if(IDCAL_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -5,3 +5,6 @@ target_compile_definitions(calibration_benchmark PRIVATE IDCAL_SOURCE_DIR="${PRO
 add_executable(regression_benchmark regression_benchmark.cc)
 target_link_libraries(regression_benchmark PRIVATE idcal::regression idcal::diffusion benchmark::benchmark idcal_warnings)
 target_compile_definitions(regression_benchmark PRIVATE IDCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_executable(model_benchmark model_benchmark.cc)
+target_link_libraries(model_benchmark PRIVATE idcal::experiment benchmark::benchmark idcal_warnings)
+target_compile_definitions(model_benchmark PRIVATE IDCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -14,7 +14,8 @@ add_library(idcal_core
 )
 add_library(idcal::core ALIAS idcal_core)
 target_include_directories(idcal_core PUBLIC
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
 find_package(Threads REQUIRED)
 target_link_libraries(idcal_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE idcal_warnings)
 
@@ -30,6 +31,8 @@ add_library(idcal_kinematics
   kinematics/mcpc_model.cc
   kinematics/model_factory.cc
   kinematics/synthetic_robot.cc
+  kinematics/joint_chain.cc
+  kinematics/kinematics_export.cc
 )
 add_library(idcal::kinematics ALIAS idcal_kinematics)
 target_link_libraries(idcal_kinematics PUBLIC idcal::core Ceres::ceres PRIVATE idcal_warnings)
@@ -114,6 +117,7 @@ add_library(idcal_experiment
   experiment/runner.cc
   experiment/report_writer.cc
   experiment/figure_writer.cc
+  experiment/compensation_model.cc
 )
 add_library(idcal::experiment ALIAS idcal_experiment)
 target_include_directories(idcal_experiment PRIVATE ${IDCAL_XGBOOST_INCLUDE_DIR}
@@ -131,6 +135,7 @@ add_library(idcal_cli
   cli/calibration_report.cc
   cli/main_dispatch.cc
   cli/run_command.cc
+  cli/model_commands.cc
 )
 add_library(idcal::cli ALIAS idcal_cli)
 target_link_libraries(idcal_cli PUBLIC idcal::calibration idcal::experiment PRIVATE idcal_warnings)

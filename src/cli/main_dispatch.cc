@@ -24,6 +24,10 @@ const char kUsage[] =
     "  compare     calibrate every model, in-sample and over random train/test splits\n"
     "  run         run a YAML experiment (calibration, ID-DE, learners, tuning, ablations)\n"
     "  config      describe the experiment config keys\n"
+    "  fit         fit a config's pipeline on all its data and save a model bundle\n"
+    "  predict     predicted true positions of joint vectors (model bundle)\n"
+    "  compensate  joint commands that reach Cartesian targets (model bundle)\n"
+    "  export      calibrated kinematics as UR YAML, URDF or a DH table\n"
     "\n"
     "Run 'idcal <command> --help' for the flags of a command; 'idcal --version' for the version.\n"
     "Exit status: 0 success, 2 bad input (flags, data), 1 internal failure.\n";
@@ -52,6 +56,10 @@ int Main(const std::vector<std::string>& args, std::ostream& out, std::ostream& 
     if (command == "compare") return RunCompare(rest, out);
     if (command == "run") return RunRun(rest, out);
     if (command == "config") return RunConfig(rest, out);
+    if (command == "fit") return RunFit(rest, out);
+    if (command == "predict") return RunPredict(rest, out);
+    if (command == "compensate") return RunCompensate(rest, out);
+    if (command == "export") return RunExport(rest, out);
     err << "idcal: unknown command '" << command << "'\n\n" << kUsage;
     return kExitBadInput;
   } catch (const InputError& e) {

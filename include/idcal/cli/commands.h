@@ -27,6 +27,11 @@ int RunCalibrate(const std::vector<std::string>& args, std::ostream& out);
 int RunCompare(const std::vector<std::string>& args, std::ostream& out);
 // `idcal run CONFIG.yaml [--out DIR] [--force] [--set key=value ...]`.
 int RunRun(const std::vector<std::string>& args, std::ostream& out);
+// `idcal fit`, `predict`, `compensate`, `export` (model bundles on the robot).
+int RunFit(const std::vector<std::string>& args, std::ostream& out);
+int RunPredict(const std::vector<std::string>& args, std::ostream& out);
+int RunCompensate(const std::vector<std::string>& args, std::ostream& out);
+int RunExport(const std::vector<std::string>& args, std::ostream& out);
 // `idcal config [--describe | --markdown | --check FILE]`.
 int RunConfig(const std::vector<std::string>& args, std::ostream& out);
 

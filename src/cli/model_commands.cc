@@ -1,0 +1,279 @@
+// `idcal fit`, `idcal predict`, `idcal compensate`, `idcal export`: carry a calibration to the robot.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "idcal/cli/commands.h"
+#include "idcal/core/error.h"
+#include "idcal/core/run_directory.h"
+#include "idcal/data/csv_reader.h"
+#include "idcal/experiment/compensation_model.h"
+#include "idcal/experiment/config_loader.h"
+#include "idcal/experiment/runner.h"
+#include "idcal/kinematics/joint_chain.h"
+#include "idcal/kinematics/kinematics_export.h"
+
+namespace idcal {
+namespace cli {
+namespace {
+
+// A CSV of named numeric columns: header by name, any order; `id` optional (1..m when absent).
+struct NamedTable {
+  std::vector<long long> ids;
+  Eigen::MatrixXd values;  // columns in the order of `columns`
+};
+
+NamedTable ReadNamedColumns(const std::string& path, const std::vector<std::string>& columns) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, 0, "", "cannot open file");
+  std::string line;
+  if (!std::getline(in, line)) throw InputError(path, 0, "", "file is empty");
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  std::vector<std::string> header;
+  std::stringstream hs(line);
+  for (std::string cell; std::getline(hs, cell, ',');) header.push_back(cell);
+  std::vector<int> index(columns.size(), -1);
+  int id_column = -1;
+  for (size_t c = 0; c < header.size(); ++c) {
+    if (header[c] == "id") id_column = static_cast<int>(c);
+    for (size_t k = 0; k < columns.size(); ++k) {
+      if (header[c] == columns[k]) index[k] = static_cast<int>(c);
+    }
+  }
+  for (size_t k = 0; k < columns.size(); ++k) {
+    if (index[k] < 0) throw InputError(path, 1, columns[k], "missing required column");
+  }
+  NamedTable table;
+  std::vector<std::vector<double>> rows;
+  for (int number = 2; std::getline(in, line); ++number) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty()) continue;
+    std::vector<std::string> cells;
+    std::stringstream ls(line);
+    for (std::string cell; std::getline(ls, cell, ',');) cells.push_back(cell);
+    if (cells.size() != header.size()) {
+      throw InputError(path, number, "", "expected " + std::to_string(header.size()) +
+                                             " fields, got " + std::to_string(cells.size()));
+    }
+    std::vector<double> row;
+    for (size_t k = 0; k < columns.size(); ++k) {
+      const std::string& cell = cells[index[k]];
+      char* end = nullptr;
+      const double v = std::strtod(cell.c_str(), &end);
+      if (cell.empty() || *end != '\0' || !std::isfinite(v)) {
+        throw InputError(path, number, columns[k], "not a finite number: '" + cell + "'");
+      }
+      row.push_back(v);
+    }
+    rows.push_back(row);
+    table.ids.push_back(id_column >= 0 ? std::atoll(cells[id_column].c_str())
+                                       : static_cast<long long>(rows.size()));
+  }
+  if (rows.empty()) throw InputError(path, 0, "", "no data rows");
+  table.values.resize(static_cast<Eigen::Index>(rows.size()), static_cast<Eigen::Index>(columns.size()));
+  for (size_t r = 0; r < rows.size(); ++r) {
+    for (size_t c = 0; c < columns.size(); ++c) table.values(r, c) = rows[r][c];
+  }
+  return table;
+}
+
+std::vector<std::string> JointColumns(int n) {
+  std::vector<std::string> names;
+  for (int j = 1; j <= n; ++j) names.push_back("q" + std::to_string(j));
+  return names;
+}
+
+void WriteTextFile(const std::string& path, const std::string& content) {
+  const std::string part = path + ".part";
+  {
+    std::ofstream out(part);
+    out << content;
+    if (!out) throw std::runtime_error("cannot write " + part);
+  }
+  if (std::rename(part.c_str(), path.c_str()) != 0) throw std::runtime_error("cannot write " + path);
+}
+
+// Refuses to replace an existing output file unless forced.
+void CheckOutputFile(const std::string& path, bool force) {
+  std::ifstream existing(path);
+  if (existing && !force) throw InputError(path + ": output file exists (use --force to replace it)");
+}
+
+std::string F(double v) {
+  char b[40];
+  std::snprintf(b, sizeof(b), "%.10g", v);
+  return b;
+}
+
+}  // namespace
+
+int RunFit(const std::vector<std::string>& input, std::ostream& out) {
+  FlagSet flags("fit",
+                "Fits the configured pipeline (calibration, ID-DE, the first learner) on every pose\n"
+                "of data.train (and data.test when given; no split) and saves a model bundle.");
+  flags.Add({"out", "DIR", "new model directory", "", true})
+      .Add({"force", "", "replace DIR if it is not empty", ""})
+      .Add({"set", "KEY=VALUE", "override a config key (repeatable)", ""});
+  std::vector<std::string> args = input;
+  std::vector<ConfigOverride> overrides;
+  std::vector<std::string> rest;
+  for (size_t i = 0; i < args.size(); ++i) {
+    if (args[i] == "--set" && i + 1 < args.size()) overrides.push_back(ParseSetArgument(args[++i]));
+    else rest.push_back(args[i]);
+  }
+  std::string config_path;
+  if (!rest.empty() && rest[0].rfind("--", 0) != 0) {
+    config_path = rest[0];
+    rest.erase(rest.begin());
+  }
+  flags.Parse(rest);
+  if (flags.HelpRequested()) {
+    out << flags.Help();
+    return kExitOk;
+  }
+  if (config_path.empty()) throw InputError("idcal fit: no config file given (see --help)");
+  const ExperimentConfig config = LoadExperimentConfig(config_path, overrides);
+  PoseDataset data = ReadPoseCsv(config.data.train);
+  if (!config.data.test.empty()) data = PoseDataset::Concatenate(data, ReadPoseCsv(config.data.test));
+  RunDirectory run = RunDirectory::Create(flags.Get("out"), flags.GetSwitch("force"));
+  const CompensationModel model = CompensationModel::Fit(config, data);
+  model.Save(&run);
+  run.WriteFile("config.resolved.yaml", ResolvedConfigYaml(config));
+  run.WriteFile("provenance.txt", "config: " + config_path + "\nposes: " +
+                                      std::to_string(data.NumPoses()) + "\n");
+  run.Commit();
+  out << "fitted " << model.kinematic_model().Name() << " + " << model.learner_name() << " on "
+      << data.NumPoses() << " poses; wrote " << run.final_path() << "\n";
+  return kExitOk;
+}
+
+int RunPredict(const std::vector<std::string>& args, std::ostream& out) {
+  FlagSet flags("predict", "Predicted true tool position for each joint vector of a CSV.");
+  flags.Add({"model", "DIR", "model bundle (idcal fit)", "", true})
+      .Add({"joints", "FILE", "CSV with q1..qn [rad] (and optionally id)", "", true})
+      .Add({"out", "FILE", "output CSV", "", true})
+      .Add({"force", "", "replace FILE", ""});
+  flags.Parse(args);
+  if (flags.HelpRequested()) {
+    out << flags.Help();
+    return kExitOk;
+  }
+  const CompensationModel model = CompensationModel::Load(flags.Get("model"));
+  const NamedTable joints = ReadNamedColumns(flags.Get("joints"), JointColumns(model.NumJoints()));
+  CheckOutputFile(flags.Get("out"), flags.GetSwitch("force"));
+  std::ostringstream csv;
+  csv << "id,calibrated_x,calibrated_y,calibrated_z,residual_x,residual_y,residual_z,"
+         "predicted_x,predicted_y,predicted_z,residual_std_x,residual_std_y,residual_std_z\n";
+  for (Eigen::Index i = 0; i < joints.values.rows(); ++i) {
+    const CompensationPrediction p = model.Predict(joints.values.row(i).transpose());
+    csv << joints.ids[i];
+    for (const Eigen::Vector3d* v : {&p.calibrated, &p.residual, &p.compensated}) {
+      for (int c = 0; c < 3; ++c) csv << "," << F((*v)(c));
+    }
+    for (int c = 0; c < 3; ++c) csv << "," << (p.has_stddev ? F(p.residual_stddev(c)) : "");
+    csv << "\n";
+  }
+  WriteTextFile(flags.Get("out"), csv.str());
+  out << "predicted " << joints.values.rows() << " poses; wrote " << flags.Get("out") << "\n";
+  return kExitOk;
+}
+
+int RunCompensate(const std::vector<std::string>& args, std::ostream& out) {
+  FlagSet flags("compensate",
+                "For each wanted target (x, y, z in mm, base frame) the joint command whose predicted\n"
+                "true position (calibrated FK + residual model) reaches it, and the Cartesian target\n"
+                "to send to a controller that uses nominal kinematics. Rows that fail say why in\n"
+                "`status` (unreachable, singular, not_converged).");
+  flags.Add({"model", "DIR", "model bundle (idcal fit)", "", true})
+      .Add({"targets", "FILE", "CSV with x, y, z [mm] (and optionally id)", "", true})
+      .Add({"seed-joints", "FILE", "CSV with q1..qn per target to start from (default: the "
+                                    "nearest training pose)", ""})
+      .Add({"tolerance", "MM", "position tolerance", "0.001"})
+      .Add({"out", "FILE", "output CSV", "", true})
+      .Add({"force", "", "replace FILE", ""});
+  flags.Parse(args);
+  if (flags.HelpRequested()) {
+    out << flags.Help();
+    return kExitOk;
+  }
+  const CompensationModel model = CompensationModel::Load(flags.Get("model"));
+  const NamedTable targets = ReadNamedColumns(flags.Get("targets"), {"x", "y", "z"});
+  NamedTable seeds;
+  if (flags.Has("seed-joints")) {
+    seeds = ReadNamedColumns(flags.Get("seed-joints"), JointColumns(model.NumJoints()));
+    if (seeds.values.rows() != targets.values.rows()) {
+      throw InputError(flags.Get("seed-joints"), 0, "", "one seed row per target needed");
+    }
+  }
+  CompensateOptions options;
+  options.tolerance_mm = flags.GetDouble("tolerance");
+  if (!(options.tolerance_mm > 0)) throw InputError("--tolerance must be > 0");
+  CheckOutputFile(flags.Get("out"), flags.GetSwitch("force"));
+  std::ostringstream csv;
+  csv << "id";
+  for (const std::string& q : JointColumns(model.NumJoints())) csv << "," << q;
+  csv << ",predicted_x,predicted_y,predicted_z,error_mm,iterations,status,"
+         "nominal_target_x,nominal_target_y,nominal_target_z\n";
+  int failed = 0;
+  const auto start = std::chrono::steady_clock::now();
+  for (Eigen::Index i = 0; i < targets.values.rows(); ++i) {
+    const Eigen::Vector3d target = targets.values.row(i).transpose();
+    const Eigen::VectorXd seed = flags.Has("seed-joints") ? Eigen::VectorXd(seeds.values.row(i).transpose())
+                                                          : model.SeedFor(target);
+    const CompensationResult r = model.Compensate(target, seed, options);
+    if (r.status != "ok") ++failed;
+    csv << targets.ids[i];
+    for (int j = 0; j < r.q.size(); ++j) csv << "," << F(r.q(j));
+    csv << "," << F(r.predicted(0)) << "," << F(r.predicted(1)) << "," << F(r.predicted(2)) << ","
+        << F(r.error_mm) << "," << r.iterations << "," << r.status << "," << F(r.nominal_target(0))
+        << "," << F(r.nominal_target(1)) << "," << F(r.nominal_target(2)) << "\n";
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  WriteTextFile(flags.Get("out"), csv.str());
+  out << "compensated " << targets.values.rows() << " targets (" << failed << " not reached) in "
+      << seconds * 1e3 << " ms; wrote " << flags.Get("out") << "\n";
+  return kExitOk;
+}
+
+int RunExport(const std::vector<std::string>& args, std::ostream& out) {
+  FlagSet flags("export", "The calibrated kinematics in a robot stack's format.");
+  flags.Add({"model", "DIR", "model bundle (idcal fit)", "", true})
+      .Add({"format", "NAME", "ur-yaml | urdf | dh-table", "", true})
+      .Add({"out", "FILE", "output file (default: standard output)", ""})
+      .Add({"force", "", "replace FILE", ""});
+  flags.Parse(args);
+  if (flags.HelpRequested()) {
+    out << flags.Help();
+    return kExitOk;
+  }
+  const CompensationModel model = CompensationModel::Load(flags.Get("model"));
+  const std::string format = flags.Get("format");
+  std::string text;
+  try {
+    if (format == "urdf") {
+      text = ExportUrdf(ExtractJointChain(model.kinematic_model(), model.parameters()), model.robot());
+    } else if (format == "ur-yaml") {
+      text = ExportUrYaml(ExtractJointChain(model.kinematic_model(), model.parameters()));
+    } else if (format == "dh-table") {
+      text = ExportDhTable(model.kinematic_model(), model.parameters());
+    } else {
+      throw InputError("--format: unknown format '" + format + "' (valid: ur-yaml, urdf, dh-table)");
+    }
+  } catch (const std::invalid_argument& e) {
+    throw InputError(std::string("export: ") + e.what());
+  }
+  if (flags.Has("out")) {
+    CheckOutputFile(flags.Get("out"), flags.GetSwitch("force"));
+    WriteTextFile(flags.Get("out"), text);
+    out << "wrote " << flags.Get("out") << "\n";
+  } else {
+    out << text;
+  }
+  return kExitOk;
+}
+
+}  // namespace cli
+}  // namespace idcal

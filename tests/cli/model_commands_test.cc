@@ -1,0 +1,93 @@
+// idcal fit / predict / compensate / export end to end.
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "idcal/cli/commands.h"
+
+namespace idcal {
+namespace {
+
+namespace fs = std::filesystem;
+
+class ModelCommands : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("idcal_model_cmd_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    std::ofstream(dir_ / "config.yaml")
+        << "data: {train: " << IDCAL_SOURCE_DIR << "/data/ur10/ur10_laser_tracker.csv}\n"
+        << "calibration: {model: mdh}\ndiffusion: {samples: 20}\n"
+        << "learners: [{name: gbdt, n_estimators: 30}]\n";
+    model_ = (dir_ / "model").string();
+    ASSERT_EQ(Run({"fit", (dir_ / "config.yaml").string(), "--out", model_}), 0) << err_.str();
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  int Run(const std::vector<std::string>& args) {
+    out_.str("");
+    err_.str("");
+    return cli::Main(args, out_, err_);
+  }
+  static std::string Slurp(const fs::path& path) {
+    std::ifstream in(path);
+    std::stringstream b;
+    b << in.rdbuf();
+    return b.str();
+  }
+  fs::path dir_;
+  std::string model_;
+  std::ostringstream out_, err_;
+};
+
+TEST_F(ModelCommands, FitWritesABundle) {
+  for (const char* f : {"bundle.yaml", "training_set.csv", "check.csv", "config.resolved.yaml"}) {
+    EXPECT_TRUE(fs::exists(fs::path(model_) / f)) << f;
+  }
+  EXPECT_EQ(Run({"fit", (dir_ / "config.yaml").string(), "--out", model_}), 2);  // never overwrites
+}
+
+TEST_F(ModelCommands, PredictAndCompensate) {
+  std::ofstream(dir_ / "q.csv") << "id,q1,q2,q3,q4,q5,q6\n"
+                                << "7,-0.8627,-1.5000,1.2755,-1.4504,-0.1579,-0.8903\n";
+  ASSERT_EQ(Run({"predict", "--model", model_, "--joints", (dir_ / "q.csv").string(), "--out",
+                 (dir_ / "p.csv").string()}),
+            0)
+      << err_.str();
+  const std::string p = Slurp(dir_ / "p.csv");
+  EXPECT_NE(p.find("predicted_x"), std::string::npos);
+  EXPECT_NE(p.find("\n7,"), std::string::npos);
+  // Compensate the predicted position of that pose: the joints come back near the command.
+  std::stringstream row(p.substr(p.find("\n7,") + 1));
+  std::string cell;
+  std::vector<std::string> cells;
+  while (std::getline(row, cell, ',')) cells.push_back(cell);
+  std::ofstream(dir_ / "t.csv") << "id,x,y,z\n7," << cells[7] << "," << cells[8] << "," << cells[9] << "\n";
+  ASSERT_EQ(Run({"compensate", "--model", model_, "--targets", (dir_ / "t.csv").string(),
+                 "--seed-joints", (dir_ / "q.csv").string(), "--out", (dir_ / "c.csv").string()}),
+            0)
+      << err_.str();
+  const std::string c = Slurp(dir_ / "c.csv");
+  EXPECT_NE(c.find(",ok,"), std::string::npos) << c;
+  EXPECT_EQ(Run({"predict", "--model", model_, "--joints", (dir_ / "t.csv").string(), "--out",
+                 (dir_ / "x.csv").string()}),
+            2);  // the targets file has no joint columns
+  EXPECT_NE(err_.str().find("q1"), std::string::npos);
+}
+
+TEST_F(ModelCommands, ExportFormats) {
+  for (const char* format : {"urdf", "ur-yaml", "dh-table"}) {
+    ASSERT_EQ(Run({"export", "--model", model_, "--format", format}), 0) << format << err_.str();
+    EXPECT_FALSE(out_.str().empty());
+  }
+  EXPECT_NE(Run({"export", "--model", model_, "--format", "kuka"}), 0);
+  EXPECT_EQ(Run({"export", "--model", (dir_ / "missing").string(), "--format", "urdf"}), 2);
+}
+
+}  // namespace
+}  // namespace idcal
