@@ -117,18 +117,10 @@ int RunFit(const std::vector<std::string>& input, std::ostream& out) {
   flags.Add({"out", "DIR", "new model directory", "", true})
       .Add({"force", "", "replace DIR if it is not empty", ""})
       .Add({"set", "KEY=VALUE", "override a config key (repeatable)", ""});
-  std::vector<std::string> args = input;
-  std::vector<ConfigOverride> overrides;
-  std::vector<std::string> rest;
-  for (size_t i = 0; i < args.size(); ++i) {
-    if (args[i] == "--set" && i + 1 < args.size()) overrides.push_back(ParseSetArgument(args[++i]));
-    else rest.push_back(args[i]);
-  }
-  std::string config_path;
-  if (!rest.empty() && rest[0].rfind("--", 0) != 0) {
-    config_path = rest[0];
-    rest.erase(rest.begin());
-  }
+  std::vector<std::string> rest = input;
+  const ConfigArguments positional = TakeConfigArguments(&rest);
+  const std::string& config_path = positional.config_path;
+  const std::vector<ConfigOverride>& overrides = positional.overrides;
   flags.Parse(rest);
   if (flags.HelpRequested()) {
     out << flags.Help();

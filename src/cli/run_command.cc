@@ -8,28 +8,27 @@
 namespace idcal {
 namespace cli {
 
-namespace {
-
-// Pulls every "--set K=V" / "--set=K=V" out of args (the flag may repeat).
-std::vector<ConfigOverride> TakeSetArguments(std::vector<std::string>* args) {
-  std::vector<ConfigOverride> overrides;
+ConfigArguments TakeConfigArguments(std::vector<std::string>* args) {
+  ConfigArguments out;
   std::vector<std::string> rest;
   for (size_t i = 0; i < args->size(); ++i) {
     const std::string& a = (*args)[i];
     if (a == "--set") {
-      if (i + 1 >= args->size()) throw InputError("idcal run: --set needs key=value");
-      overrides.push_back(ParseSetArgument((*args)[++i]));
+      if (i + 1 >= args->size()) throw InputError("--set needs key=value");
+      out.overrides.push_back(ParseSetArgument((*args)[++i]));
     } else if (a.rfind("--set=", 0) == 0) {
-      overrides.push_back(ParseSetArgument(a.substr(6)));
+      out.overrides.push_back(ParseSetArgument(a.substr(6)));
     } else {
       rest.push_back(a);
     }
   }
+  if (!rest.empty() && rest[0].rfind("--", 0) != 0) {
+    out.config_path = rest[0];
+    rest.erase(rest.begin());
+  }
   *args = rest;
-  return overrides;
+  return out;
 }
-
-}  // namespace
 
 int RunRun(const std::vector<std::string>& input, std::ostream& out) {
   FlagSet flags("run",
@@ -45,12 +44,9 @@ int RunRun(const std::vector<std::string>& input, std::ostream& out) {
                                 "(--set diffusion.mu=[0.98])", ""})
       .Add({"quiet", "", "no progress lines on stderr", ""});
   std::vector<std::string> args = input;
-  const std::vector<ConfigOverride> overrides = TakeSetArguments(&args);
-  std::string config_path;
-  if (!args.empty() && args[0].rfind("--", 0) != 0) {
-    config_path = args[0];
-    args.erase(args.begin());
-  }
+  const ConfigArguments positional = TakeConfigArguments(&args);
+  const std::vector<ConfigOverride>& overrides = positional.overrides;
+  std::string config_path = positional.config_path;
   flags.Parse(args);
   if (flags.HelpRequested()) {
     out << flags.Help();
@@ -77,7 +73,7 @@ int RunConfig(const std::vector<std::string>& args, std::ostream& out) {
       .Add({"markdown", "", "print the key reference as Markdown (configs/README.md)", ""})
       .Add({"check", "FILE", "load FILE (with --set overrides) and print the resolved config", ""});
   std::vector<std::string> rest = args;
-  const std::vector<ConfigOverride> overrides = TakeSetArguments(&rest);
+  const std::vector<ConfigOverride> overrides = TakeConfigArguments(&rest).overrides;
   flags.Parse(rest);
   if (flags.HelpRequested()) {
     out << flags.Help();

@@ -9,6 +9,7 @@
 
 #include "idcal/calibration/calibrator.h"
 #include "idcal/cli/flags.h"
+#include "idcal/experiment/experiment_config.h"
 
 namespace idcal {
 namespace cli {
@@ -34,6 +35,15 @@ int RunCompensate(const std::vector<std::string>& args, std::ostream& out);
 int RunExport(const std::vector<std::string>& args, std::ostream& out);
 // `idcal config [--describe | --markdown | --check FILE]`.
 int RunConfig(const std::vector<std::string>& args, std::ostream& out);
+
+// The arguments of the config-driven commands (run, fit, config): every "--set K=V" / "--set=K=V"
+// (repeatable) and, when the first remaining argument is not a flag, the config file. Both are
+// removed from args. Throws InputError on a --set without key=value.
+struct ConfigArguments {
+  std::string config_path;
+  std::vector<ConfigOverride> overrides;
+};
+ConfigArguments TakeConfigArguments(std::vector<std::string>* args);
 
 // Flags shared by the calibration commands (--robot, --loss, --solver, --max-iterations, --fix,
 // --out, --force) and the options they select.
