@@ -41,6 +41,7 @@ target_link_libraries(idcal_kinematics PUBLIC idcal::core Ceres::ceres PRIVATE i
 add_library(idcal_calibration
   calibration/identifiability.cc
   calibration/calibrator.cc
+  calibration/calibration_yaml.cc
 )
 add_library(idcal::calibration ALIAS idcal_calibration)
 target_link_libraries(idcal_calibration PUBLIC idcal::kinematics PRIVATE idcal_warnings)

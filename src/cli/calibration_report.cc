@@ -10,28 +10,6 @@ namespace idcal {
 namespace cli {
 namespace {
 
-std::string Num(double value) {
-  if (std::isnan(value)) return ".nan";
-  if (std::isinf(value)) return value > 0 ? ".inf" : "-.inf";
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%.17g", value);
-  return buffer;
-}
-
-// Quotes a YAML scalar when it could be misread.
-std::string Quoted(const std::string& text) {
-  std::string out = "\"";
-  for (char c : text) {
-    if (c == '"' || c == '\\') out += '\\';
-    if (c == '\n') {
-      out += "\\n";
-      continue;
-    }
-    out += c;
-  }
-  return out + "\"";
-}
-
 void AppendResidualRows(const KinematicModel& model, const Eigen::VectorXd& params,
                         const PoseDataset& data, const char* set, std::ostringstream& out) {
   const Eigen::MatrixXd calibrated = model.Positions(params, data.q);
@@ -46,43 +24,6 @@ void AppendResidualRows(const KinematicModel& model, const Eigen::VectorXd& para
 }
 
 }  // namespace
-
-std::string CalibrationYaml(const KinematicModel& model, const CalibrationSummary& summary,
-                            const CalibratorOptions& options) {
-  std::ostringstream out;
-  out << "# idcal geometric calibration; parameter units: mm, rad, or 1 (dimensionless)\n";
-  out << "format: idcal-calibration\n";
-  out << "version: " << kCalibrationFormatVersion << "\n";
-  out << "model: " << model.Name() << "\n";
-  out << "robot: " << model.RobotName() << "\n";
-  out << "num_joints: " << model.NumJoints() << "\n";
-  out << "loss: " << LossSpecToString(options.loss) << "\n";
-  out << "linear_solver: " << LinearSolverKindToString(options.linear_solver) << "\n";
-  out << "solver:\n";
-  out << "  usable: " << (summary.usable ? "true" : "false") << "\n";
-  out << "  converged: " << (summary.converged ? "true" : "false") << "\n";
-  out << "  iterations: " << summary.iterations << "\n";
-  out << "  initial_cost: " << Num(summary.initial_cost) << "\n";
-  out << "  final_cost: " << Num(summary.final_cost) << "\n";
-  out << "  message: " << Quoted(summary.message) << "\n";
-  out << "identifiability:\n";
-  out << "  parameters: " << summary.identifiability.num_parameters << "\n";
-  out << "  rank: " << summary.identifiability.rank << "\n";
-  out << "  free: " << summary.identifiability.free.size() << "\n";
-  out << "  condition_number: " << Num(summary.identifiability.condition_number) << "\n";
-  out << "covariance: " << (summary.covariance_ok ? "ok" : Quoted(summary.covariance_message))
-      << "\n";
-  out << "parameters:\n";
-  const std::vector<ParameterInfo>& info = model.Parameters();
-  for (int k = 0; k < model.NumParameters(); ++k) {
-    out << "  - {name: " << info[k].name << ", unit: \"" << ParameterUnitToString(info[k].unit)
-        << "\", nominal: " << Num(model.NominalParameters()(k))
-        << ", delta: " << Num(summary.parameters(k) - model.NominalParameters()(k))
-        << ", value: " << Num(summary.parameters(k)) << ", stddev: " << Num(summary.stddev(k))
-        << ", fixed: " << (summary.is_fixed[k] ? "true" : "false") << "}\n";
-  }
-  return out.str();
-}
 
 std::string ResidualsCsv(const KinematicModel& model, const Eigen::VectorXd& params,
                          const PoseDataset& train, const PoseDataset* test) {

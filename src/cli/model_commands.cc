@@ -131,11 +131,16 @@ int RunFit(const std::vector<std::string>& input, std::ostream& out) {
   PoseDataset data = ReadPoseCsv(config.data.train);
   if (!config.data.test.empty()) data = PoseDataset::Concatenate(data, ReadPoseCsv(config.data.test));
   RunDirectory run = RunDirectory::Create(flags.Get("out"), flags.GetSwitch("force"));
+  const std::string start = UtcTimestamp();
   const CompensationModel model = CompensationModel::Fit(config, data);
   model.Save(&run);
   run.WriteFile("config.resolved.yaml", ResolvedConfigYaml(config));
-  run.WriteFile("provenance.txt", "config: " + config_path + "\nposes: " +
-                                      std::to_string(data.NumPoses()) + "\n");
+  std::string command_line = "idcal fit " + config_path;
+  for (const ConfigOverride& o : overrides) command_line += " --set " + o.first + "=" + o.second;
+  JsonValue provenance =
+      MakeProvenance(config_path, overrides, command_line, config.seed, start, UtcTimestamp());
+  provenance.Set("poses", data.NumPoses());
+  run.WriteFile("provenance.json", provenance.Dump() + "\n");
   run.Commit();
   out << "fitted " << model.kinematic_model().Name() << " + " << model.learner_name() << " on "
       << data.NumPoses() << " poses; wrote " << run.final_path() << "\n";

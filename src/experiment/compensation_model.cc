@@ -8,6 +8,7 @@
 #include <Eigen/SVD>
 
 #include "config_schema.h"
+#include "idcal/calibration/calibration_yaml.h"
 #include "idcal/calibration/calibrator.h"
 #include "idcal/core/error.h"
 #include "idcal/core/run_directory.h"
@@ -121,9 +122,13 @@ CompensationModel CompensationModel::Fit(const ExperimentConfig& config, const P
     CalibratorOptions options;
     options.loss = ParseLossSpec(config.calibration.loss);
     options.compute_covariance = false;
-    const CalibrationSummary summary = Calibrate(*model, data.q, data.measured, options);
-    if (!summary.usable) throw std::runtime_error("calibration failed: " + summary.message);
-    m.params_ = summary.parameters;
+    options.compute_covariance = true;
+    auto summary = std::make_shared<CalibrationSummary>(
+        Calibrate(*model, data.q, data.measured, options));
+    if (!summary->usable) throw std::runtime_error("calibration failed: " + summary->message);
+    m.params_ = summary->parameters;
+    m.calibration_ = summary;
+    m.loss_ = config.calibration.loss;
   }
   m.model_ = model;
   const LearnerEntry& learner = config.learners.front();
@@ -203,6 +208,11 @@ void CompensationModel::Save(RunDirectory* run) const {
   for (Eigen::Index i = 0; i < rows; ++i) {
     for (int j = 0; j < n; ++j) check << Num(X_(i, j)) << ",";
     check << Num(predicted(i, 0)) << "," << Num(predicted(i, 1)) << "," << Num(predicted(i, 2)) << "\n";
+  }
+  if (calibration_ != nullptr) {
+    CalibratorOptions options;
+    options.loss = ParseLossSpec(loss_);
+    run->WriteFile("calibration.yaml", CalibrationYaml(*model_, *calibration_, options));
   }
   run->WriteFile("training_set.csv", training.str());
   run->WriteFile("check.csv", check.str());

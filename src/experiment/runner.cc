@@ -285,8 +285,12 @@ std::string PredictionsCsv(const ExperimentResults& results) {
   return csv.str();
 }
 
-JsonValue Provenance(const RunOptions& options, const ExperimentConfig& config,
-                     const std::string& start, const std::string& end) {
+}  // namespace
+
+JsonValue MakeProvenance(const std::string& config_path,
+                         const std::vector<ConfigOverride>& config_overrides,
+                         const std::string& command_line, uint64_t seed, const std::string& start,
+                         const std::string& end) {
   JsonValue out = JsonValue::Object();
   out.Set("idcal_version", IDCAL_VERSION);
   std::string commit = FirstLineOf("git rev-parse HEAD 2>/dev/null");
@@ -294,12 +298,12 @@ JsonValue Provenance(const RunOptions& options, const ExperimentConfig& config,
   const std::string dirty = FirstLineOf("git status --porcelain --untracked-files=no 2>/dev/null | head -1");
   out.Set("git_commit", commit);
   out.Set("git_dirty", !dirty.empty());
-  out.Set("config", options.config_path);
+  out.Set("config", config_path);
   JsonValue overrides = JsonValue::Array();
-  for (const ConfigOverride& o : options.overrides) overrides.Push(o.first + "=" + o.second);
+  for (const ConfigOverride& o : config_overrides) overrides.Push(o.first + "=" + o.second);
   out.Set("overrides", overrides);
-  out.Set("command_line", options.command_line);
-  out.Set("seed", static_cast<long long>(config.seed));
+  out.Set("command_line", command_line);
+  out.Set("seed", static_cast<long long>(seed));
   char host[256] = {0};
   ::gethostname(host, sizeof(host) - 1);
   out.Set("host", std::string(host));
@@ -319,7 +323,7 @@ JsonValue Provenance(const RunOptions& options, const ExperimentConfig& config,
   return out;
 }
 
-}  // namespace
+std::string UtcTimestamp() { return UtcNow("%Y-%m-%dT%H:%M:%SZ"); }
 
 ConfigOverride ParseSetArgument(const std::string& argument) {
   const size_t eq = argument.find('=');
@@ -331,7 +335,7 @@ ConfigOverride ParseSetArgument(const std::string& argument) {
 
 RunReport RunExperiment(const RunOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
-  const std::string start = UtcNow("%Y-%m-%dT%H:%M:%SZ");
+  const std::string start = UtcTimestamp();
   // 1. Everything that can be wrong with the input, before anything is written.
   const ExperimentConfig config = LoadExperimentConfig(options.config_path, options.overrides);
   PoseDataset data = ReadPoseCsv(config.data.train);
@@ -459,7 +463,10 @@ RunReport RunExperiment(const RunOptions& options) {
     report.summary = internal::WriteTablesAndFigures(results, &run);
     run.WriteFile("metrics.json", MetricsJson(results).Dump() + "\n");
     run.WriteFile("provenance.json",
-                  Provenance(options, config, start, UtcNow("%Y-%m-%dT%H:%M:%SZ")).Dump() + "\n");
+                  MakeProvenance(options.config_path, options.overrides, options.command_line,
+                                 config.seed, start, UtcTimestamp())
+                          .Dump() +
+                      "\n");
     run.Commit();
     report.run_dir = run_path;
     report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

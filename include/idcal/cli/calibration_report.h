@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "idcal/calibration/calibration_yaml.h"
 #include "idcal/calibration/calibrator.h"
 #include "idcal/core/json_writer.h"
 #include "idcal/data/dataset.h"
@@ -11,15 +12,6 @@
 
 namespace idcal {
 namespace cli {
-
-// Version of the calibration.yaml layout; bumped on any incompatible change.
-constexpr int kCalibrationFormatVersion = 1;
-
-// calibration.yaml: format/version, model, robot, loss, solver outcome, and per parameter its
-// name, unit, nominal value, identified delta, value, standard deviation and whether it was
-// fixed. Numbers are printed with 17 significant digits (they round-trip).
-std::string CalibrationYaml(const KinematicModel& model, const CalibrationSummary& summary,
-                            const CalibratorOptions& options);
 
 // residuals.csv: id, set (train|test), calibrated x/y/z, meas - calibrated x/y/z and its norm [mm].
 std::string ResidualsCsv(const KinematicModel& model, const Eigen::VectorXd& params,

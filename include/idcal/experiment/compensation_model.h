@@ -4,6 +4,8 @@
 //   compensation             the joint command q whose predicted true position reaches a target.
 //
 // Bundle format (version 1), one directory:
+//   calibration.yaml    the geometric calibration, as `idcal calibrate` writes it (for people;
+//                       the loader reads bundle.yaml)
 //   bundle.yaml         format, version, robot, kinematic model and every identified parameter
 //                       (17 significant digits), learner name and parameters, whether ID-DE weights
 //                       were used, row counts
@@ -33,6 +35,7 @@
 namespace idcal {
 
 class RunDirectory;
+struct CalibrationSummary;
 
 constexpr int kBundleFormatVersion = 1;
 
@@ -107,6 +110,8 @@ class CompensationModel {
   Eigen::MatrixXd X_, Y_;  // training set of the learner
   Eigen::VectorXd w_;
   std::shared_ptr<Regressor> regressor_;
+  std::shared_ptr<const CalibrationSummary> calibration_;  // set by Fit, not by Load
+  std::string loss_ = "none";
 };
 
 }  // namespace idcal

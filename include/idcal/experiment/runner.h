@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "idcal/core/json_writer.h"
 #include "idcal/experiment/experiment_config.h"
 
 namespace idcal {
@@ -41,6 +42,16 @@ struct RunReport {
 // Throws InputError for a bad config or data (before anything is written) and rethrows internal
 // failures after moving the partial directory aside.
 RunReport RunExperiment(const RunOptions& options);
+
+// provenance.json of a run or a model bundle: git commit (and whether tracked files were
+// modified), config file and overrides, command line, seed, host, start / end time, and the
+// versions of idcal, Ceres, Eigen, NLopt, XGBoost, libsvm and the compiler.
+JsonValue MakeProvenance(const std::string& config_path,
+                         const std::vector<ConfigOverride>& overrides,
+                         const std::string& command_line, uint64_t seed,
+                         const std::string& start_utc, const std::string& end_utc);
+// The current UTC time as 2026-12-13T09:41:00Z.
+std::string UtcTimestamp();
 
 // Parses "key=value" (the value is YAML). Throws InputError on a missing '='.
 ConfigOverride ParseSetArgument(const std::string& argument);
