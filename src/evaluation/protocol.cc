@@ -243,6 +243,7 @@ ProtocolResult RunProtocol(const PoseDataset& data, const std::vector<TrainTestS
             TunePipeline(config, options.tuning, train, options.seed * 1000003ULL + s);
         split_config = tuned.config;
         out.tuned = tuned.summary.best_params;
+        out.tuning = tuned.summary;
       }
       const FittedPipeline fitted =
           options.geometries != nullptr

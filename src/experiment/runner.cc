@@ -216,6 +216,25 @@ JsonValue MetricsJson(const ExperimentResults& results) {
     learners.Push(entry);
   }
   out.Set("learners", learners);
+  // Paired comparisons over the same splits (lower is better; R^2 enters as -R^2).
+  JsonValue comparisons = JsonValue::Array();
+  for (const VariantResult& v : results.variants) {
+    for (const char* other : {"none", "idde"}) {
+      if (v.variant == other || v.variant == "leaky" || v.variant == "none") continue;
+      if (std::string(other) == "idde" && v.variant != "tuned") continue;
+      const VariantResult* b = internal::FindVariant(results, v.learner, other);
+      if (b == nullptr) continue;
+      JsonValue c = JsonValue::Object();
+      c.Set("learner", v.learner);
+      c.Set("a", v.variant);
+      c.Set("b", other);
+      for (const char* metric : {"residual_mse", "residual_r2", "compensated_mean_mm"}) {
+        c.Set(metric, ToJson(CompareProtocols(v.result, b->result, metric)));
+      }
+      comparisons.Push(c);
+    }
+  }
+  out.Set("paired_comparisons", comparisons);
   if (!results.ablation.empty()) {
     JsonValue ablation = JsonValue::Object();
     ablation.Set("learner", results.ablation_learner);
@@ -459,6 +478,17 @@ RunReport RunExperiment(const RunOptions& options) {
     // 5. Outputs; metrics.json and provenance last.
     run.WriteFile("per_split.csv", PerSplitCsv(results));
     run.WriteFile("predictions.csv", PredictionsCsv(results));
+    JsonValue tuning_log = JsonValue::Array();
+    for (const VariantResult& v : results.variants) {
+      if (v.variant != "tuned") continue;
+      for (const SplitOutcome& s : v.result.splits) {
+        JsonValue entry = ToJson(s.tuning);
+        entry.Set("learner", v.learner);
+        entry.Set("split", s.index);
+        tuning_log.Push(entry);
+      }
+    }
+    if (tuning_log.Size() > 0) run.WriteFile("tuning_log.json", tuning_log.Dump() + "\n");
     RunReport report;
     report.summary = internal::WriteTablesAndFigures(results, &run);
     run.WriteFile("metrics.json", MetricsJson(results).Dump() + "\n");

@@ -73,7 +73,8 @@ TEST_F(RunnerTest, WritesACompleteRunDirectory) {
                           "\"splits\": 3", "\"nominal\"", "\"geometric\"", "\"model\": \"mdh\"",
                           "\"name\": \"gbdt\"", "\"diffusion\": true", "\"residual\"", "\"mae\"",
                           "\"r2\"", "\"compensated\"", "\"mean_mm\"", "\"rms_mm\"", "\"max_mm_std\"",
-                          "\"leaky\": true", "LEAKY ABLATION", "\"ablation\""}) {
+                          "\"leaky\": true", "LEAKY ABLATION", "\"ablation\"",
+                          "\"paired_comparisons\"", "\"wilcoxon_p\""}) {
     EXPECT_NE(metrics.find(key), std::string::npos) << key;
   }
   // 2 learners x (none, idde, leaky) x 3 splits x 18 test poses.
@@ -103,6 +104,26 @@ TEST_F(RunnerTest, SameSeedSameNumbersAndOverridesApply) {
   const std::string resolved = Slurp(fs::path(c.out_dir) / "config.resolved.yaml");
   EXPECT_NE(resolved.find("samples: 40"), std::string::npos) << resolved;
   EXPECT_EQ(Slurp(fs::path(c.out_dir) / "metrics.json").find("\"name\": \"gbdt\""), std::string::npos);
+}
+
+TEST_F(RunnerTest, TunedRunsLogEveryEvaluation) {
+  RunOptions options;
+  options.config_path = WriteConfig(Config(
+      "tuning: {method: grid, learners: [gbdt], inner_folds: 3, grid: {learner.max_depth: [1, 2]}}\n"
+      "outputs: {figures: false}\n"));
+  options.out_dir = (dir_ / "run").string();
+  RunExperiment(options);
+  const std::string log = Slurp(fs::path(options.out_dir) / "tuning_log.json");
+  // 3 splits x 2 grid points.
+  size_t count = 0;
+  for (size_t at = log.find("\"stage\": \"grid\""); at != std::string::npos;
+       at = log.find("\"stage\": \"grid\"", at + 1)) {
+    ++count;
+  }
+  EXPECT_EQ(count, 6u);
+  const std::string metrics = Slurp(fs::path(options.out_dir) / "metrics.json");
+  EXPECT_NE(metrics.find("\"variant\": \"tuned\""), std::string::npos);
+  EXPECT_NE(metrics.find("\"tuned_params\""), std::string::npos);
 }
 
 TEST_F(RunnerTest, BadConfigOrDataWritesNothing) {

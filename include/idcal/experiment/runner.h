@@ -5,7 +5,10 @@
 //   metrics.json          protocol, nominal / geometric errors, one entry per learner and
 //                         variant (none | idde | tuned | leaky) with residual and compensated test
 //                         metrics (mean over splits, with "std"), and the ablation grid
+//                         and paired comparisons (ID-DE vs none, tuned vs ID-DE / none: mean
+//                         difference, splits won, Wilcoxon p)
 //   per_split.csv         every metric of every variant on every split
+//   tuning_log.json       every evaluation of every split's inner tuning (tuned runs)
 //   predictions.csv       id, split, learner, variant, predicted residual, compensated and
 //                         measured position of every test pose
 //   tables/               Markdown, CSV and LaTeX tables;  figures/  PNG figures (gnuplot)
