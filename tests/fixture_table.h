@@ -3,12 +3,16 @@
 #ifndef IDCAL_TESTS_FIXTURE_TABLE_H_
 #define IDCAL_TESTS_FIXTURE_TABLE_H_
 
+#include <Eigen/Core>
+
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "idcal/data/csv_reader.h"
 
 namespace idcal {
 namespace testing_util {
@@ -52,6 +56,31 @@ inline FixtureTable ReadFixtureTable(const std::string& path) {
 
 inline std::string FixturePath(const std::string& name) {
   return std::string(IDCAL_SOURCE_DIR) + "/tests/fixtures/sklearn/" + name;
+}
+
+// Reads a fixture "id,pred_x,pred_y,pred_z" file (full path) into ids and an n x 3 matrix.
+inline Eigen::MatrixXd ReadPredictions(const std::string& path, std::vector<long long>* ids) {
+  const FixtureTable table = ReadFixtureTable(path);
+  Eigen::MatrixXd out(static_cast<Eigen::Index>(table.rows.size()), 3);
+  for (size_t i = 0; i < table.rows.size(); ++i) {
+    ids->push_back(std::stoll(table.rows[i].at(0)));
+    for (int k = 0; k < 3; ++k) out(static_cast<Eigen::Index>(i), k) = std::stod(table.rows[i].at(k + 1));
+  }
+  return out;
+}
+
+// The fixtures' split of the shipped data: the first 42 rows in file order train, the other 18
+// test; inputs q1..q6, targets residual_x/y/z.
+constexpr int kTrainRows = 42;
+struct Ur10Split {
+  Eigen::MatrixXd x_train, y_train, x_test, y_test;
+};
+inline Ur10Split LoadSplit() {
+  const PoseDataset data =
+      ReadPoseCsv(std::string(IDCAL_SOURCE_DIR) + "/data/ur10/ur10_laser_tracker.csv");
+  const int m = data.NumPoses();
+  return {data.q.topRows(kTrainRows), data.residual->topRows(kTrainRows),
+          data.q.bottomRows(m - kTrainRows), data.residual->bottomRows(m - kTrainRows)};
 }
 
 }  // namespace testing_util

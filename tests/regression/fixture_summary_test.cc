@@ -29,25 +29,14 @@ double SummaryValue(const std::string& section, const std::string& key) {
   return std::strtod(text.c_str() + text.find(':', at) + 1, nullptr);
 }
 
-struct FixtureSplit {
-  FixtureSplit() {
-    const PoseDataset data =
-        ReadPoseCsv(std::string(IDCAL_SOURCE_DIR) + "/data/ur10/ur10_laser_tracker.csv");
-    X_train = data.q.topRows(42);
-    Y_train = data.residual->topRows(42);
-    X_test = data.q.bottomRows(18);
-    Y_test = data.residual->bottomRows(18);
-  }
-  Eigen::MatrixXd X_train, Y_train, X_test, Y_test;
-};
 
 class SummaryParity : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(SummaryParity, DefaultLearnerReproducesTheReferenceScores) {
-  const FixtureSplit split;
+  const testing_util::Ur10Split split = testing_util::LoadSplit();
   auto model = CreatePerAxisRegressor(GetParam());
-  model->Train(split.X_train, split.Y_train);
-  const RegressionMetrics m = EvaluateRegression(split.Y_test, model->Predict(split.X_test));
+  model->Train(split.x_train, split.y_train);
+  const RegressionMetrics m = EvaluateRegression(split.y_test, model->Predict(split.x_test));
   const auto near = [](double actual, double expected) {
     EXPECT_NEAR(actual, expected, 1e-9 * std::max(1.0, std::abs(expected)));
   };
@@ -62,9 +51,9 @@ INSTANTIATE_TEST_SUITE_P(Fixtures, SummaryParity,
                          ::testing::Values("gbdt", "bayesian_ridge", "svr"));
 
 TEST(SummaryParity, UncompensatedResidualNorm) {
-  const FixtureSplit split;
+  const testing_util::Ur10Split split = testing_util::LoadSplit();
   const RegressionMetrics m =
-      EvaluateRegression(split.Y_test, Eigen::MatrixXd::Zero(split.Y_test.rows(), 3));
+      EvaluateRegression(split.y_test, Eigen::MatrixXd::Zero(split.y_test.rows(), 3));
   EXPECT_NEAR(m.position.mean_mm, SummaryValue("uncompensated", "pos_mean"), 1e-12);
   EXPECT_NEAR(m.position.max_mm, SummaryValue("uncompensated", "pos_max"), 1e-12);
 }

@@ -7,25 +7,18 @@
 
 #include <gtest/gtest.h>
 
+#include "fixture_table.h"
+
 #include "idcal/core/error.h"
 #include "idcal/data/csv_reader.h"
 
 namespace idcal {
 namespace {
 
-constexpr int kTrainRows = 42;
 
-struct Ur10Split {
-  Eigen::MatrixXd x_train, y_train, x_test, y_test;
-};
-
-Ur10Split LoadSplit() {
-  const PoseDataset data =
-      ReadPoseCsv(std::string(IDCAL_SOURCE_DIR) + "/data/ur10/ur10_laser_tracker.csv");
-  const int m = data.NumPoses();
-  return {data.q.topRows(kTrainRows), data.residual->topRows(kTrainRows),
-          data.q.bottomRows(m - kTrainRows), data.residual->bottomRows(m - kTrainRows)};
-}
+using testing_util::kTrainRows;
+using testing_util::LoadSplit;
+using testing_util::Ur10Split;
 
 Eigen::VectorXd TrainAndPredict(const RandomForestOptions& options, const Eigen::MatrixXd& X,
                                 const Eigen::VectorXd& y, const Eigen::MatrixXd& X_eval,

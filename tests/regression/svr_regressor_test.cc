@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "fixture_table.h"
+
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -20,29 +22,7 @@ namespace {
 
 const std::string kSourceDir = IDCAL_SOURCE_DIR;
 
-// Reads a fixture "id,pred_x,pred_y,pred_z" file into ids and an n x 3 matrix.
-Eigen::MatrixXd ReadPredictions(const std::string& path, std::vector<long long>* ids) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot open " + path);
-  std::string line;
-  std::getline(in, line);  // header
-  std::vector<std::vector<double>> rows;
-  while (std::getline(in, line)) {
-    if (line.empty()) continue;
-    std::stringstream fields(line);
-    std::string field;
-    std::getline(fields, field, ',');
-    ids->push_back(std::stoll(field));
-    std::vector<double> row;
-    while (std::getline(fields, field, ',')) row.push_back(std::stod(field));
-    rows.push_back(row);
-  }
-  Eigen::MatrixXd out(static_cast<Eigen::Index>(rows.size()), 3);
-  for (size_t i = 0; i < rows.size(); ++i) {
-    for (int k = 0; k < 3; ++k) out(static_cast<Eigen::Index>(i), k) = rows[i].at(k);
-  }
-  return out;
-}
+using testing_util::ReadPredictions;
 
 Eigen::MatrixXd RandomNormal(Rng& rng, int rows, int cols, double scale = 1.0) {
   Eigen::MatrixXd M(rows, cols);
