@@ -30,7 +30,7 @@ const char kUsage[] =
     "  export      calibrated kinematics as UR YAML, URDF or a DH table\n"
     "\n"
     "Run 'idcal <command> --help' for the flags of a command; 'idcal --version' for the version.\n"
-    "Exit status: 0 success, 2 bad input (flags, data), 1 internal failure.\n";
+    "Exit status: 0 success, 2 bad input (flags, configs, data), 1 internal failure.\n";
 
 }  // namespace
 
