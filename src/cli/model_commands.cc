@@ -10,6 +10,7 @@
 #include "idcal/core/error.h"
 #include "idcal/core/run_directory.h"
 #include "idcal/data/csv_reader.h"
+#include "idcal/data/numeric_table.h"
 #include "idcal/experiment/compensation_model.h"
 #include "idcal/experiment/config_loader.h"
 #include "idcal/experiment/runner.h"
@@ -19,66 +20,6 @@
 namespace idcal {
 namespace cli {
 namespace {
-
-// A CSV of named numeric columns: header by name, any order; `id` optional (1..m when absent).
-struct NamedTable {
-  std::vector<long long> ids;
-  Eigen::MatrixXd values;  // columns in the order of `columns`
-};
-
-NamedTable ReadNamedColumns(const std::string& path, const std::vector<std::string>& columns) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, 0, "", "cannot open file");
-  std::string line;
-  if (!std::getline(in, line)) throw InputError(path, 0, "", "file is empty");
-  if (!line.empty() && line.back() == '\r') line.pop_back();
-  std::vector<std::string> header;
-  std::stringstream hs(line);
-  for (std::string cell; std::getline(hs, cell, ',');) header.push_back(cell);
-  std::vector<int> index(columns.size(), -1);
-  int id_column = -1;
-  for (size_t c = 0; c < header.size(); ++c) {
-    if (header[c] == "id") id_column = static_cast<int>(c);
-    for (size_t k = 0; k < columns.size(); ++k) {
-      if (header[c] == columns[k]) index[k] = static_cast<int>(c);
-    }
-  }
-  for (size_t k = 0; k < columns.size(); ++k) {
-    if (index[k] < 0) throw InputError(path, 1, columns[k], "missing required column");
-  }
-  NamedTable table;
-  std::vector<std::vector<double>> rows;
-  for (int number = 2; std::getline(in, line); ++number) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty()) continue;
-    std::vector<std::string> cells;
-    std::stringstream ls(line);
-    for (std::string cell; std::getline(ls, cell, ',');) cells.push_back(cell);
-    if (cells.size() != header.size()) {
-      throw InputError(path, number, "", "expected " + std::to_string(header.size()) +
-                                             " fields, got " + std::to_string(cells.size()));
-    }
-    std::vector<double> row;
-    for (size_t k = 0; k < columns.size(); ++k) {
-      const std::string& cell = cells[index[k]];
-      char* end = nullptr;
-      const double v = std::strtod(cell.c_str(), &end);
-      if (cell.empty() || *end != '\0' || !std::isfinite(v)) {
-        throw InputError(path, number, columns[k], "not a finite number: '" + cell + "'");
-      }
-      row.push_back(v);
-    }
-    rows.push_back(row);
-    table.ids.push_back(id_column >= 0 ? std::atoll(cells[id_column].c_str())
-                                       : static_cast<long long>(rows.size()));
-  }
-  if (rows.empty()) throw InputError(path, 0, "", "no data rows");
-  table.values.resize(static_cast<Eigen::Index>(rows.size()), static_cast<Eigen::Index>(columns.size()));
-  for (size_t r = 0; r < rows.size(); ++r) {
-    for (size_t c = 0; c < columns.size(); ++c) table.values(r, c) = rows[r][c];
-  }
-  return table;
-}
 
 std::vector<std::string> JointColumns(int n) {
   std::vector<std::string> names;
@@ -159,7 +100,7 @@ int RunPredict(const std::vector<std::string>& args, std::ostream& out) {
     return kExitOk;
   }
   const CompensationModel model = CompensationModel::Load(flags.Get("model"));
-  const NamedTable joints = ReadNamedColumns(flags.Get("joints"), JointColumns(model.NumJoints()));
+  const NumericColumns joints = ReadNumericColumns(flags.Get("joints"), JointColumns(model.NumJoints()));
   CheckOutputFile(flags.Get("out"), flags.GetSwitch("force"));
   std::ostringstream csv;
   csv << "id,calibrated_x,calibrated_y,calibrated_z,residual_x,residual_y,residual_z,"
@@ -197,10 +138,10 @@ int RunCompensate(const std::vector<std::string>& args, std::ostream& out) {
     return kExitOk;
   }
   const CompensationModel model = CompensationModel::Load(flags.Get("model"));
-  const NamedTable targets = ReadNamedColumns(flags.Get("targets"), {"x", "y", "z"});
-  NamedTable seeds;
+  const NumericColumns targets = ReadNumericColumns(flags.Get("targets"), {"x", "y", "z"});
+  NumericColumns seeds;
   if (flags.Has("seed-joints")) {
-    seeds = ReadNamedColumns(flags.Get("seed-joints"), JointColumns(model.NumJoints()));
+    seeds = ReadNumericColumns(flags.Get("seed-joints"), JointColumns(model.NumJoints()));
     if (seeds.values.rows() != targets.values.rows()) {
       throw InputError(flags.Get("seed-joints"), 0, "", "one seed row per target needed");
     }

@@ -12,6 +12,7 @@
 #include "idcal/calibration/calibrator.h"
 #include "idcal/core/error.h"
 #include "idcal/core/run_directory.h"
+#include "idcal/data/numeric_table.h"
 #include "idcal/diffusion/diffusion_enhancer.h"
 #include "idcal/kinematics/model_factory.h"
 #include "idcal/regression/regressor_factory.h"
@@ -23,53 +24,6 @@ std::string Num(double v) {
   char b[40];
   std::snprintf(b, sizeof(b), "%.17g", v);
   return b;
-}
-
-// A header row and rows of finite numbers; every problem names the file, line and column.
-struct NumericTable {
-  std::vector<std::string> header;
-  Eigen::MatrixXd values;
-};
-
-NumericTable ReadNumericCsv(const std::string& path, const std::vector<std::string>& expected) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, 0, "", "cannot open bundle file");
-  NumericTable table;
-  std::string line;
-  if (!std::getline(in, line)) throw InputError(path, 1, "", "empty bundle file");
-  std::stringstream hs(line);
-  for (std::string cell; std::getline(hs, cell, ',');) table.header.push_back(cell);
-  if (table.header != expected) {
-    std::string want;
-    for (const std::string& h : expected) want += (want.empty() ? "" : ",") + h;
-    throw InputError(path, 1, "", "unexpected header (want " + want + ")");
-  }
-  std::vector<std::vector<double>> rows;
-  for (int number = 2; std::getline(in, line); ++number) {
-    if (line.empty()) continue;
-    std::vector<double> row;
-    std::stringstream ls(line);
-    size_t column = 0;
-    for (std::string cell; std::getline(ls, cell, ','); ++column) {
-      char* end = nullptr;
-      const double v = std::strtod(cell.c_str(), &end);
-      const std::string field = column < expected.size() ? expected[column] : "?";
-      if (cell.empty() || *end != '\0' || !std::isfinite(v)) {
-        throw InputError(path, number, field, "not a finite number: '" + cell + "'");
-      }
-      row.push_back(v);
-    }
-    if (row.size() != expected.size()) {
-      throw InputError(path, number, "", "expected " + std::to_string(expected.size()) +
-                                             " fields, got " + std::to_string(row.size()));
-    }
-    rows.push_back(row);
-  }
-  table.values.resize(static_cast<Eigen::Index>(rows.size()), static_cast<Eigen::Index>(expected.size()));
-  for (size_t r = 0; r < rows.size(); ++r) {
-    for (size_t c = 0; c < expected.size(); ++c) table.values(r, c) = rows[r][c];
-  }
-  return table;
 }
 
 std::vector<std::string> JointNames(int n) {
@@ -294,7 +248,8 @@ CompensationModel CompensationModel::Load(const std::string& directory) {
 
   std::vector<std::string> training_header = JointNames(joints);
   for (const char* c : {"target_x", "target_y", "target_z", "weight"}) training_header.push_back(c);
-  const NumericTable training = ReadNumericCsv(directory + "/training_set.csv", training_header);
+  const NumericColumns training =
+      ReadNumericColumns(directory + "/training_set.csv", training_header, /*exact_header=*/true);
   if (training.values.rows() != training_rows) {
     throw InputError(directory + "/training_set.csv", 0, "",
                      std::to_string(training.values.rows()) + " rows, bundle.yaml says " +
@@ -305,7 +260,8 @@ CompensationModel CompensationModel::Load(const std::string& directory) {
   m.w_ = training.values.col(joints + 3);
   std::vector<std::string> check_header = JointNames(joints);
   for (const char* c : {"compensated_x", "compensated_y", "compensated_z"}) check_header.push_back(c);
-  const NumericTable check = ReadNumericCsv(directory + "/check.csv", check_header);
+  const NumericColumns check =
+      ReadNumericColumns(directory + "/check.csv", check_header, /*exact_header=*/true);
   if (check.values.rows() != check_rows || check_rows < 1) {
     throw InputError(directory + "/check.csv", 0, "", "wrong number of check rows (truncated?)");
   }

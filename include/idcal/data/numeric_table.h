@@ -1,0 +1,27 @@
+// Reads named numeric columns of a CSV: joint or target files given to the CLI, and the tables
+// inside model bundles.
+#ifndef IDCAL_DATA_NUMERIC_TABLE_H_
+#define IDCAL_DATA_NUMERIC_TABLE_H_
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace idcal {
+
+struct NumericColumns {
+  std::vector<long long> ids;  // the `id` column, or 1..m when there is none
+  Eigen::MatrixXd values;      // m x columns.size(), in the order of `columns`
+};
+
+// The given columns, found by header name in any order (other columns ignored). With
+// exact_header the header must be exactly `columns`. Blank lines are skipped; CRLF is accepted.
+// A missing file, an empty file, a missing column, a wrong field count, a non-finite or
+// non-numeric value or no data rows is an InputError naming the file, line and column.
+NumericColumns ReadNumericColumns(const std::string& path, const std::vector<std::string>& columns,
+                                  bool exact_header = false);
+
+}  // namespace idcal
+
+#endif  // IDCAL_DATA_NUMERIC_TABLE_H_
