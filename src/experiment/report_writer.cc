@@ -261,7 +261,7 @@ ResultTable CalibrationTable(const ExperimentResults& results) {
                   TableCell::Number(m.full.seconds * 1e3, 1)});
   }
   table.set_footnote("rank: identifiable parameters; cond: condition number of the scaled "
-                     "Jacobian of the free parameters; solve: Levenberg-Marquardt time of the "
+                     "Jacobian of the free parameters; solve: trust-region solver time of the "
                      "in-sample fit.");
   return table;
 }
