@@ -39,6 +39,7 @@ add_library(idcal_kinematics
   kinematics/cpc_model.cc
   kinematics/mcpc_model.cc
   kinematics/model_factory.cc
+  kinematics/error_terms.cc
   kinematics/synthetic_robot.cc
   kinematics/joint_chain.cc
   kinematics/kinematics_export.cc
@@ -116,6 +117,7 @@ add_library(idcal_pipeline
   pipeline/pipeline_config.cc
   pipeline/feature_transform.cc
   pipeline/fitted_pipeline.cc
+  pipeline/term_selection.cc
   pipeline/compensation_model.cc
   pipeline/compensate.cc
 )

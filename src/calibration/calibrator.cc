@@ -116,7 +116,17 @@ void CalibratorOptions::DeclareFields(FieldVisitor* v) {
                                "(sigma^2 (J^T J)^-1 of the free ones) where they are reported"),
            &compute_covariance);
   identifiability.DeclareFields(v);
+  v->Section(Field("prior", "ridge toward the nominal link and error-term parameters in "
+                            "normalised units (unit-norm Jacobian columns)"),
+             FieldsOf(&prior));
   measurement.DeclareFields(v);
+}
+
+void PriorOptions::DeclareFields(FieldVisitor* v) {
+  v->Visit(Field("weight", "ridge weight lambda (0 = none); compares with the squared singular "
+                           "values of the unit-column Jacobian")
+               .Min(0),
+           &weight);
 }
 
 bool CalibratorOptions::IsValid(std::string* error) const {
@@ -187,6 +197,41 @@ class FreeParameterResidual final : public ceres::CostFunction {
   std::shared_ptr<const Eigen::VectorXd> frozen_;
   std::shared_ptr<const std::vector<int>> free_;
 };
+
+// The prior's residuals  sqrt(weight) |J_j| (theta_j - theta0_j)  over the free block.
+class PriorResidual final : public ceres::CostFunction {
+ public:
+  PriorResidual(std::vector<int> columns, std::vector<double> scales, std::vector<double> centre,
+                int num_free)
+      : columns_(std::move(columns)), scales_(std::move(scales)), centre_(std::move(centre)) {
+    set_num_residuals(static_cast<int>(columns_.size()));
+    mutable_parameter_block_sizes()->push_back(num_free);
+  }
+
+  bool Evaluate(double const* const* blocks, double* residuals, double** jacobians) const override {
+    const int rows = num_residuals(), f = parameter_block_sizes()[0];
+    for (int r = 0; r < rows; ++r) residuals[r] = scales_[r] * (blocks[0][columns_[r]] - centre_[r]);
+    if (jacobians != nullptr && jacobians[0] != nullptr) {
+      std::fill(jacobians[0], jacobians[0] + rows * f, 0.0);
+      for (int r = 0; r < rows; ++r) jacobians[0][r * f + columns_[r]] = scales_[r];
+    }
+    return true;
+  }
+
+ private:
+  std::vector<int> columns_;  // positions in the free block
+  std::vector<double> scales_, centre_;
+};
+
+// Whether parameter k is one the prior pulls: not the base correction, not the tool block.
+bool PriorApplies(const KinematicModel& model, int k) {
+  const std::string& name = model.Parameters()[k].name;
+  if (name.rfind("base_", 0) == 0) return false;
+  const int tool = model.ToolPointIndex(0);
+  if (k >= tool && k < tool + 3 * model.Layout().points) return false;
+  const int rotation = model.ToolRotationIndex();
+  return !(rotation >= 0 && k >= rotation && k < rotation + 3);
+}
 
 }  // namespace
 
@@ -297,6 +342,22 @@ CalibrationSummary Calibrate(const KinematicModel& model, const MeasurementSet& 
     for (int i = 0; i < data.NumPoses(); ++i) {
       problem.AddResidualBlock(new FreeParameterResidual(shared, data.Observation(i), frozen, free_shared),
                                loss.get(), params);
+    }
+  }
+
+  if (options.prior.weight > 0 && !free.empty()) {
+    const Eigen::MatrixXd gram = IdentificationGram(model, summary.start, data);
+    std::vector<int> columns;
+    std::vector<double> scales, centre;
+    for (size_t c = 0; c < free.size(); ++c) {
+      if (!PriorApplies(model, free[c])) continue;
+      columns.push_back(static_cast<int>(c));
+      scales.push_back(std::sqrt(options.prior.weight * std::max(0.0, gram(free[c], free[c]))));
+      centre.push_back(summary.start(free[c]));
+    }
+    if (!columns.empty()) {
+      problem.AddResidualBlock(new PriorResidual(columns, scales, centre, static_cast<int>(free.size())),
+                               nullptr, params);
     }
   }
 

@@ -16,7 +16,9 @@
 #include "idcal/experiment/config_loader.h"
 #include "idcal/experiment/data_loading.h"
 #include "idcal/kinematics/joint_chain.h"
+#include "idcal/kinematics/error_terms.h"
 #include "idcal/kinematics/kinematics_export.h"
+#include "idcal/pipeline/term_selection.h"
 
 namespace idcal {
 namespace cli {
@@ -210,7 +212,9 @@ int RunExport(const std::vector<std::string>& args, std::ostream& out) {
   flags.Add({"model", "DIR", "model bundle (idcal fit)", "", true})
       .Add({"format", "NAME", "ur-yaml | urdf | dh-table", "", true})
       .Add({"out", "FILE", "output file (default: standard output)", ""})
-      .Add({"force", "", "replace FILE", ""});
+      .Add({"force", "", "replace FILE", ""})
+      .Add({"geometric-only", "", "export the geometric part of a model with error terms (the "
+                                  "formats cannot carry the terms, which are then lost)", ""});
   flags.Parse(args);
   if (flags.HelpRequested()) {
     out << flags.Help();
@@ -218,14 +222,24 @@ int RunExport(const std::vector<std::string>& args, std::ostream& out) {
   }
   const CompensationModel model = CompensationModel::Load(flags.Get("model"));
   const std::string format = flags.Get("format");
+  const KinematicModel& geometric = GeometricPart(model.kinematic_model());
+  const Eigen::VectorXd params = model.parameters().head(geometric.NumParameters());
+  const std::vector<const JointErrorTerm*> terms = ErrorTermsOf(model.kinematic_model());
+  if (!terms.empty() && !flags.GetSwitch("geometric-only")) {
+    std::vector<ErrorTermSpec> specs;
+    for (const JointErrorTerm* t : terms) specs.push_back(t->Spec());
+    throw InputError("export: the " + format + " format cannot carry the model's error terms (" +
+                     TermsLabel(specs) + "); pass --geometric-only to export the geometric part "
+                     "alone, without them");
+  }
   std::string text;
   try {
     if (format == "urdf") {
-      text = ExportUrdf(ExtractJointChain(model.kinematic_model(), model.parameters()), model.robot());
+      text = ExportUrdf(ExtractJointChain(geometric, params), model.robot());
     } else if (format == "ur-yaml") {
-      text = ExportUrYaml(ExtractJointChain(model.kinematic_model(), model.parameters()));
+      text = ExportUrYaml(ExtractJointChain(geometric, params));
     } else if (format == "dh-table") {
-      text = ExportDhTable(model.kinematic_model(), model.parameters());
+      text = ExportDhTable(geometric, params);
     } else {
       throw InputError("--format: unknown format '" + format + "' (valid: ur-yaml, urdf, dh-table)");
     }

@@ -235,6 +235,9 @@ void CheckAblation(const ExperimentConfig& config) {
                              " cells");
     }
   }
+  if (config.ablation.tuned && config.tuning.method == TuningMethod::kNone) {
+    config.Fail("ablation.tuned", "a tuned ablation needs tuning.method grid or nlopt");
+  }
   if (!config.ablation.axes.empty() && config.learners.empty()) {
     config.Fail("ablation", "an ablation needs at least one learner");
   }

@@ -49,6 +49,9 @@ void DataOptions::DeclareFields(FieldVisitor* v) {
 
 void AblationOptions::DeclareFields(FieldVisitor* v) {
   v->Visit(Field("learner", "learner of the ablation runs").Choices(RegressorNames()), &learner);
+  v->Visit(Field("tuned", "tune the learner in every cell as the tuning section says (inner CV "
+                          "on each training part; needs tuning.method)"),
+           &tuned);
   v->Rest(Field("<config key>", "an ablation axis: a config key (e.g. diffusion.mu) -> list of "
                                 "values; every combination of the axes is run"),
           &axes);

@@ -3,6 +3,7 @@
 #ifndef IDCAL_SRC_EXPERIMENT_EXPERIMENT_RESULTS_H_
 #define IDCAL_SRC_EXPERIMENT_EXPERIMENT_RESULTS_H_
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,7 @@
 #include "idcal/evaluation/transfer.h"
 #include "idcal/experiment/config_loader.h"
 #include "idcal/experiment/experiment_config.h"
+#include "idcal/pipeline/term_selection.h"
 
 namespace idcal {
 namespace internal {
@@ -32,6 +34,12 @@ struct ModelResult {
   std::vector<ErrorStats> held_out;       // per split: the calibrated model on the test rows
   std::vector<int> iterations;
   std::vector<std::vector<long long>> test_ids;
+  // With calibration.selection: each split's choice (nested: on its training part only), the
+  // choice on every training row, and that one choice fixed and evaluated on every split
+  // (non-nested: it has seen the splits' test poses).
+  std::vector<std::shared_ptr<const TermSelectionResult>> selections;
+  std::shared_ptr<const TermSelectionResult> full_selection;
+  std::vector<ErrorStats> non_nested_held_out;
 };
 
 // One learner under one variant of the pipeline, on one model.
@@ -85,6 +93,9 @@ struct ExperimentResults {
 // The first result with this model, learner and variant, or null.
 const VariantResult* FindVariant(const ExperimentResults& results, const std::string& model,
                                  const std::string& learner, const std::string& variant);
+
+// selection.csv: every evaluation of every split's term selection (empty without selection).
+std::string SelectionCsv(const ExperimentResults& results);
 
 // Writes figures/ (PNG through gnuplot, with the CSV and script behind each).
 void WriteFigures(const ExperimentResults& results, RunDirectory* run);

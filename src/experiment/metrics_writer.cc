@@ -1,6 +1,7 @@
 // The machine-readable files of a run: metrics.json, per_split.csv, predictions.csv and
 // tuning_log.json.
 #include <cstdio>
+#include <map>
 #include <sstream>
 
 #include "experiment_results.h"
@@ -55,6 +56,48 @@ JsonValue ParamsJson(const ParamMap& params) {
   return out;
 }
 
+// The term selection of a model: the choice on every training row, each split's nested choice
+// with its inner CV error and its outer test error, how often each term list was chosen, and
+// the optimism of the inner CV and of non-nested selection.
+JsonValue SelectionJson(const ModelResult& m) {
+  JsonValue out = JsonValue::Object();
+  JsonValue full = JsonValue::Object();
+  full.Set("terms", TermsLabel(m.full_selection->terms));
+  full.Set("prior_weight", m.full_selection->prior_weight);
+  full.Set("cv_mean_mm", m.full_selection->cv_mean_mm);
+  out.Set("all_training_rows", full);
+  JsonValue splits = JsonValue::Array();
+  std::vector<double> inner, outer;
+  std::map<std::string, int> counts;
+  for (size_t s = 0; s < m.selections.size(); ++s) {
+    const TermSelectionResult& sel = *m.selections[s];
+    JsonValue entry = JsonValue::Object();
+    entry.Set("split", static_cast<int>(s));
+    entry.Set("terms", TermsLabel(sel.terms));
+    entry.Set("prior_weight", sel.prior_weight);
+    entry.Set("cv_mean_mm", sel.cv_mean_mm);
+    entry.Set("test_mean_mm", m.held_out[s].mean_mm);
+    splits.Push(entry);
+    inner.push_back(sel.cv_mean_mm);
+    outer.push_back(m.held_out[s].mean_mm);
+    ++counts[TermsLabel(sel.terms) + " | prior " + ParamValueToString(ParamValue(sel.prior_weight))];
+  }
+  out.Set("splits", splits);
+  JsonValue chosen = JsonValue::Object();
+  for (const auto& c : counts) chosen.Set(c.first.empty() ? "(none)" : c.first, c.second);
+  out.Set("chosen", chosen);
+  const MeanStd in = Summarize(inner), held = Summarize(outer);
+  out.Set("inner_cv_mean_mm", in.mean);
+  out.Set("nested_test_mean_mm", held.mean);
+  out.Set("inner_cv_optimism_mm", held.mean - in.mean);
+  if (!m.non_nested_held_out.empty()) {
+    const MeanStd non_nested = Summarize(Field(m.non_nested_held_out, &ErrorStats::mean_mm));
+    out.Set("non_nested_test_mean_mm", non_nested.mean);
+    out.Set("non_nested_optimism_mm", held.mean - non_nested.mean);
+  }
+  return out;
+}
+
 JsonValue CalibrationJson(const ModelResult& m) {
   JsonValue entry = JsonValue::Object();
   entry.Set("model", m.model);
@@ -75,6 +118,7 @@ JsonValue CalibrationJson(const ModelResult& m) {
   entry.Set("solver", solver);
   entry.Set("held_out", SplitStatsJson(m.held_out));
   entry.Set("nominal_held_out", SplitStatsJson(m.model_nominal));
+  if (m.full_selection != nullptr) entry.Set("selection", SelectionJson(m));
   return entry;
 }
 
@@ -282,8 +326,34 @@ std::string PredictionsCsv(const ExperimentResults& results) {
 
 }  // namespace
 
+std::string SelectionCsv(const ExperimentResults& results) {
+  std::ostringstream csv;
+  csv << "model,split,step,tried,terms,prior_weight,cv_mean_mm,accepted\n";
+  char buffer[64];
+  for (const ModelResult& m : results.models) {
+    for (size_t s = 0; s <= m.selections.size(); ++s) {
+      // The splits, then the choice on every training row (split "all").
+      const TermSelectionResult* sel =
+          s < m.selections.size() ? m.selections[s].get() : m.full_selection.get();
+      if (sel == nullptr) continue;
+      for (size_t k = 0; k < sel->log.size(); ++k) {
+        const TermSelectionStep& step = sel->log[k];
+        std::snprintf(buffer, sizeof(buffer), "%.10g", step.cv_mean_mm);
+        csv << m.model << "," << (s < m.selections.size() ? std::to_string(s) : "all") << "," << k
+            << ",\"" << step.tried << "\",\"" << step.terms << "\","
+            << ParamValueToString(ParamValue(step.prior_weight)) << "," << buffer << ","
+            << (step.accepted ? "true" : "false") << "\n";
+      }
+    }
+  }
+  return csv.str();
+}
+
 void WriteResultFiles(const ExperimentResults& results, RunDirectory* run) {
   run->WriteFile("per_split.csv", PerSplitCsv(results));
+  bool selection = false;
+  for (const ModelResult& m : results.models) selection |= m.full_selection != nullptr;
+  if (selection) run->WriteFile("selection.csv", SelectionCsv(results));
   if (!results.variants.empty()) run->WriteFile("predictions.csv", PredictionsCsv(results));
   JsonValue tuning_log = JsonValue::Array();
   for (const VariantResult& v : results.variants) {

@@ -1,4 +1,5 @@
 // Tables and figures of an experiment run (the paper's Figs. 4-7 and the ID-DE effect).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -266,6 +267,86 @@ ResultTable CalibrationTable(const ExperimentResults& results) {
   return table;
 }
 
+// One row per model with a term selection: what was chosen, how often, and how optimistic the
+// selection's own estimate is.
+ResultTable SelectionTable(const ExperimentResults& results) {
+  ResultTable table("selection", "Term selection by inner CV on each training part: chosen terms "
+                                 "and the optimism of the choice (mean ± std over splits)");
+  table.AddTextColumn("model");
+  table.AddTextColumn("chosen on all training poses");
+  table.AddTextColumn("chosen per split (count)");
+  table.AddNumberColumn("inner CV", "mm");
+  table.AddNumberColumn("nested test", "mm");
+  table.AddNumberColumn("non-nested test", "mm");
+  for (const ModelResult& m : results.models) {
+    if (m.full_selection == nullptr) continue;
+    std::map<std::string, int> counts;
+    std::vector<double> inner, outer, fixed;
+    for (size_t s = 0; s < m.selections.size(); ++s) {
+      const TermSelectionResult& sel = *m.selections[s];
+      const std::string label = TermsLabel(sel.terms);
+      ++counts[(label.empty() ? "none" : label) + ", prior " +
+               ParamValueToString(ParamValue(sel.prior_weight))];
+      inner.push_back(sel.cv_mean_mm);
+      outer.push_back(m.held_out[s].mean_mm);
+    }
+    for (const ErrorStats& e : m.non_nested_held_out) fixed.push_back(e.mean_mm);
+    std::vector<std::pair<int, std::string>> ranked;
+    for (const auto& c : counts) ranked.push_back({-c.second, c.first});
+    std::sort(ranked.begin(), ranked.end());
+    std::string chosen;
+    for (const auto& r : ranked) {
+      chosen += (chosen.empty() ? "" : "; ") + r.second + " (" + std::to_string(-r.first) + ")";
+    }
+    const std::string all = TermsLabel(m.full_selection->terms);
+    table.AddRow({TableCell::Text(m.model),
+                  TableCell::Text((all.empty() ? "none" : all) + ", prior " +
+                                  ParamValueToString(ParamValue(m.full_selection->prior_weight))),
+                  TableCell::Text(chosen), MeanStdCell(inner), MeanStdCell(outer),
+                  MeanStdCell(fixed)});
+  }
+  table.set_footnote("inner CV: the selection's own CV error of its choice (the minimum over "
+                     "the candidates, so optimistic); nested test: each split's choice on its "
+                     "test poses; non-nested test: the choice made on all training poses, fixed, "
+                     "on the same splits (it has seen their test poses).");
+  return table;
+}
+
+// Each ablation cell against the first one, paired over the splits.
+ResultTable AblationPairedTable(const ExperimentResults& results) {
+  ResultTable table("ablation_paired", "Ablation for " + results.ablation_learner +
+                                           ": each setting against the first, paired over the "
+                                           "same splits (Wilcoxon signed-rank)");
+  table.AddTextColumn("settings");
+  table.AddNumberColumn("geometric mean", "mm", BestMode::kMin);
+  table.AddNumberColumn("geometric Δ", "mm");
+  table.AddNumberColumn("geometric p");
+  table.AddNumberColumn("compensated mean", "mm", BestMode::kMin);
+  table.AddNumberColumn("compensated Δ", "mm");
+  table.AddTextColumn("wins");
+  table.AddNumberColumn("compensated p");
+  table.AddNumberColumn("compensated max", "mm", BestMode::kMin);
+  const ProtocolResult& first = results.ablation.front().result;
+  for (const AblationResult& cell : results.ablation) {
+    std::string settings;
+    for (const ConfigOverride& o : cell.settings) {
+      settings += (settings.empty() ? "" : ", ") + o.path + "=" + o.value;
+    }
+    const PairedComparison g = CompareProtocols(cell.result, first, "geometric_mean_mm");
+    const PairedComparison c = CompareProtocols(cell.result, first, "compensated_mean_mm");
+    table.AddRow({TableCell::Text(settings), Stat(cell.result, "geometric_mean_mm", 3),
+                  TableCell::Number(g.mean_difference, 3), TableCell::Number(g.wilcoxon.p_value, 4),
+                  Stat(cell.result, "compensated_mean_mm", 3),
+                  TableCell::Number(c.mean_difference, 3),
+                  TableCell::Text(std::to_string(c.wins_a) + "/" + std::to_string(c.n)),
+                  TableCell::Number(c.wilcoxon.p_value, 4),
+                  Stat(cell.result, "compensated_max_mm", 3)});
+  }
+  table.set_footnote("Δ: mean difference against the first setting (negative = better); wins: "
+                     "splits where the setting is better; max: the worst test pose of each split.");
+  return table;
+}
+
 // One row per training-set size: the uncompensated robot, each model's geometric calibration and
 // each learner variant on the fixed test set (mean ± std over the repeats).
 ResultTable LearningCurveTable(const ExperimentResults& results, bool max) {
@@ -368,6 +449,13 @@ std::string WriteTablesAndFigures(const ExperimentResults& results, RunDirectory
     const ResultTable calibration = CalibrationTable(results);
     WriteTable(calibration, run);
     summary = calibration.ToMarkdown();
+    bool selection = false;
+    for (const ModelResult& m : results.models) selection |= m.full_selection != nullptr;
+    if (selection) {
+      const ResultTable table = SelectionTable(results);
+      WriteTable(table, run);
+      summary += "\n" + table.ToMarkdown();
+    }
   }
   if (!results.variants.empty()) {
     const ResultTable learners = LearnersTable(results);
@@ -383,6 +471,7 @@ std::string WriteTablesAndFigures(const ExperimentResults& results, RunDirectory
       WriteTable(AblationTable(results, false), run);
       WriteTable(AblationTable(results, true), run);
       WriteTable(AblationErrorTable(results), run);
+      if (results.ablation.size() > 1) WriteTable(AblationPairedTable(results), run);
     }
     summary = learners.ToMarkdown();
     if (leaky) summary += "\n" + LeakyTable(results).ToMarkdown();

@@ -150,6 +150,9 @@ void AddHeldOut(const Inputs& in, const std::vector<GeometricStage>& geometries,
     r->held_out.push_back(PositionErrorStats(stage.Positions(test), measured));
     r->iterations.push_back(stage.calibration() ? stage.calibration()->iterations : 0);
     r->test_ids.push_back(test.ids);
+    if (stage.selection() != nullptr) {
+      r->selections.push_back(std::make_shared<const TermSelectionResult>(*stage.selection()));
+    }
   }
 }
 
@@ -185,6 +188,21 @@ ModelResult EvaluateModel(const ExperimentConfig& config, int m, const Inputs& i
   if (full.registration() != nullptr) r.registration = full.registration()->ToJson();
   r.warnings = full.warnings();
   AddHeldOut(in, geometries, &r);
+  if (full.selection() != nullptr) {
+    // The non-nested counterpart: the choice made on every training row, fixed, on each split.
+    r.full_selection = std::make_shared<const TermSelectionResult>(*full.selection());
+    ExperimentConfig fixed = config;
+    fixed.calibration.terms = full.selection()->terms;
+    fixed.calibration.calibrator.prior.weight = full.selection()->prior_weight;
+    fixed.calibration.selection = TermSelectionOptions();
+    const std::vector<GeometricStage> chosen =
+        FitSplitGeometries(in.data, in.splits, SplitPipeline(fixed, m, -1), config.threads);
+    for (size_t s = 0; s < in.splits.size(); ++s) {
+      const PoseDataset test = in.data.Subset(in.splits[s].test);
+      r.non_nested_held_out.push_back(
+          PositionErrorStats(chosen[s].Positions(test), chosen[s].InBase(test).measured));
+    }
+  }
   return r;
 }
 
@@ -240,6 +258,11 @@ void EvaluateAblation(const ExperimentConfig& config, const Inputs& in,
   PipelineConfig baseline = SplitPipeline(config, 0, -1);
   baseline.learner = learner;
   baseline.diffusion.enabled = false;
+  ProtocolOptions tuned = protocol;
+  if (config.ablation.tuned) {
+    tuned.tuning = config.tuning;
+    tuned.tuning.num_threads = 1;
+  }
   results->ablation_baseline = RunProtocol(in.data, in.splits, baseline, protocol);
   for (const AblationCell& cell : AblationCells(config)) {
     PipelineConfig p = SplitPipeline(cell.config, 0, -1);
@@ -247,7 +270,7 @@ void EvaluateAblation(const ExperimentConfig& config, const Inputs& in,
     for (const LearnerSpec& entry : cell.config.learners) {
       if (entry.name == config.ablation.learner) p.learner = entry;  // an axis may change it
     }
-    ProtocolOptions cell_protocol = protocol;
+    ProtocolOptions cell_protocol = tuned;
     if (!CellKeepsGeometry(config, cell.config)) cell_protocol.geometries = nullptr;
     results->ablation.push_back({cell.settings, RunProtocol(in.data, in.splits, p, cell_protocol)});
   }

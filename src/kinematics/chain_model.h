@@ -183,7 +183,21 @@ class ChainModel : public ChainModelBase {
   }
 
   void Evaluate(const double* params, const PoseObservation& observation, double* residual,
-                double* jacobian) const override;
+                double* jacobian) const override {
+    EvaluateImpl(params, observation, residual, jacobian, nullptr);
+  }
+  // Elementary models: the joint angle of link i enters as Rot(z, q + link[0]), so the joint
+  // column is link parameter 0's; general models: one more forward-mode component.
+  void EvaluateWithJoints(const double* params, const PoseObservation& observation,
+                          double* residual, double* jacobian,
+                          double* joint_jacobian) const override {
+    thread_local std::vector<double> full;
+    if (jacobian == nullptr) {
+      full.resize(static_cast<size_t>(Layout().NumResiduals()) * NumParameters());
+      jacobian = full.data();
+    }
+    EvaluateImpl(params, observation, residual, jacobian, joint_jacobian);
+  }
 
   ceres::CostFunction* NewAutoDiffPositionResidual(const Eigen::VectorXd& q,
                                                    const Eigen::Vector3d& measured) const override {
@@ -218,6 +232,8 @@ class ChainModel : public ChainModelBase {
 
  private:
   const Derived& Self() const { return static_cast<const Derived&>(*this); }
+  void EvaluateImpl(const double* params, const PoseObservation& observation, double* residual,
+                    double* jacobian, double* joint_jacobian) const;
 
   // Records, for every elementary operation with a parameter, its world axis and origin.
   struct AxisRecorder {
@@ -257,8 +273,9 @@ class ChainModel : public ChainModelBase {
 };
 
 template <class Derived>
-void ChainModel<Derived>::Evaluate(const double* p, const PoseObservation& obs, double* residual,
-                                   double* jacobian) const {
+void ChainModel<Derived>::EvaluateImpl(const double* p, const PoseObservation& obs,
+                                       double* residual, double* jacobian,
+                                       double* joint_jacobian) const {
   const int n = NumJoints();
   const int num_points = Layout().points;
   const bool with_orientation = Layout().orientation;
@@ -358,15 +375,27 @@ void ChainModel<Derived>::Evaluate(const double* p, const PoseObservation& obs, 
       tool.Rot(axis, r[axis]);
     }
   }
-  // General links: one forward-mode pass over each link's own parameters.
-  if constexpr (!Derived::kElementary) {
+  const int rows = Layout().NumResiduals();
+  const auto joint_column = [&](int i, int col) {
+    for (int r = 0; r < rows; ++r) joint_jacobian[r * n + i] = J(r, col);
+  };
+  // General links: one forward-mode pass over each link's own parameters, and the joint angle
+  // as component m when the joint Jacobian is wanted.
+  if constexpr (Derived::kElementary) {
+    if (joint_jacobian != nullptr) {
+      for (int i = 0; i < n; ++i) joint_column(i, static_cast<int>(Link(p, i) - p));
+    }
+  } else {
     using Jet = ceres::Jet<double, kMaxLinkSize>;
     const int m = LinkSize();
+    const bool joints = joint_jacobian != nullptr;
+    const int dims = joints ? m + 1 : m;
+    static_assert(kMaxLinkSize >= 8, "a general link needs a spare component for its joint");
     Jet lp[kMaxLinkSize];
     for (int i = 0; i < n; ++i) {
       const double* link = Link(p, i);
       for (int j = 0; j < m; ++j) lp[j] = Jet(link[j], j);
-      const Rigid<Jet> L = Self().LinkT(i, lp, Jet(q[i]));
+      const Rigid<Jet> L = Self().LinkT(i, lp, joints ? Jet(q[i], m) : Jet(q[i]));
       const Rigid<double>& B = before[i];
       // The frame after link i, and the tool points in it.
       const Rigid<double> after = B * links[i];
@@ -374,16 +403,27 @@ void ChainModel<Derived>::Evaluate(const double* p, const PoseObservation& obs, 
       for (int k = 0; k < num_points; ++k) {
         const Eigen::Vector3d s = after.R.transpose() * (x[k] - after.t);
         const Vec3<Jet> v = L.Apply(s.cast<Jet>());
-        for (int j = 0; j < m; ++j) {
-          add_point(k, col0 + j, B.R * Eigen::Vector3d(v(0).v[j], v(1).v[j], v(2).v[j]));
+        for (int j = 0; j < dims; ++j) {
+          const Eigen::Vector3d dx = B.R * Eigen::Vector3d(v(0).v[j], v(1).v[j], v(2).v[j]);
+          if (j < m) {
+            add_point(k, col0 + j, dx);
+          } else {
+            for (int c = 0; c < 3; ++c) joint_jacobian[(3 * k + c) * n + i] = point_weight(k, c) * dx(c);
+          }
         }
       }
       if (with_orientation) {
         Eigen::Matrix3d d;
-        for (int j = 0; j < m; ++j) {
+        for (int j = 0; j < dims; ++j) {
           for (int a = 0; a < 3; ++a)
             for (int b = 0; b < 3; ++b) d(a, b) = L.R(a, b).v[j];
-          add_rotation(col0 + j, B.R * AngularVelocity(d, links[i].R));
+          const Eigen::Vector3d omega = B.R * AngularVelocity(d, links[i].R);
+          if (j < m) {
+            add_rotation(col0 + j, omega);
+          } else {
+            const Eigen::Vector3d dr = rot_map * omega;
+            for (int c = 0; c < 3; ++c) joint_jacobian[(rot_row + c) * n + i] = dr(c);
+          }
         }
       }
     }

@@ -19,6 +19,10 @@ const char* ParameterUnitToString(ParameterUnit unit) {
       return "rad";
     case ParameterUnit::kDimensionless:
       return "1";
+    case ParameterUnit::kRadianPerNewtonMetre:
+      return "rad/(N m)";
+    case ParameterUnit::kKilogram:
+      return "kg";
   }
   return "?";
 }
@@ -160,6 +164,24 @@ Eigen::MatrixXd KinematicModel::AutoDiffPositionJacobian(const Eigen::VectorXd& 
     throw std::runtime_error("AutoDiffPositionJacobian: model '" + Name() + "' failed to evaluate");
   }
   return jacobian;
+}
+
+void KinematicModel::EvaluateWithJoints(const double* params, const PoseObservation& observation,
+                                        double* residual, double* jacobian,
+                                        double* joint_jacobian) const {
+  Evaluate(params, observation, residual, jacobian);
+  const int rows = Layout().NumResiduals(), n = NumJoints();
+  PoseObservation moved = observation;
+  std::vector<double> plus(rows), minus(rows);
+  const double h = 1e-6;
+  for (int j = 0; j < n; ++j) {
+    moved.q = observation.q;
+    moved.q(j) += h;
+    Evaluate(params, moved, plus.data(), nullptr);
+    moved.q(j) = observation.q(j) - h;
+    Evaluate(params, moved, minus.data(), nullptr);
+    for (int r = 0; r < rows; ++r) joint_jacobian[r * n + j] = (plus[r] - minus[r]) / (2 * h);
+  }
 }
 
 Eigen::Vector3d RotationLog(const Eigen::Matrix3d& rotation) {

@@ -9,7 +9,7 @@ namespace idcal {
 
 bool SyntheticRobotOptions::IsValid(std::string* error) const {
   if (!(length_error_mm >= 0) || !(angle_error_rad >= 0) || !(dimensionless_error >= 0) ||
-      !(noise_mm >= 0)) {
+      !(noise_mm >= 0) || !(compliance_error >= 0) || !(mass_error_kg >= 0)) {
     *error = "SyntheticRobotOptions: error sizes and noise must be >= 0";
     return false;
   }
@@ -64,6 +64,8 @@ SyntheticRobot MakeSyntheticRobot(const KinematicModel& model, const SyntheticRo
     double sigma = options.length_error_mm;
     if (info[k].unit == ParameterUnit::kRadian) sigma = options.angle_error_rad;
     if (info[k].unit == ParameterUnit::kDimensionless) sigma = options.dimensionless_error;
+    if (info[k].unit == ParameterUnit::kRadianPerNewtonMetre) sigma = options.compliance_error;
+    if (info[k].unit == ParameterUnit::kKilogram) sigma = options.mass_error_kg;
     robot.true_parameters(k) += sigma * rng.Normal();
   }
   const Eigen::MatrixXd q =

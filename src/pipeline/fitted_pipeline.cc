@@ -165,11 +165,20 @@ GeometricStage GeometricStage::Fit(const PipelineConfig& config, const PoseDatas
   stage.nominal_model_ = CreateKinematicModel("dh", robot, layout);
   CheckNominalError(config, robot, train, base_train, *stage.nominal_model_,
                     stage.registration_.get());
-  std::shared_ptr<KinematicModel> model = config.calibration.CreateModel(robot, layout);
+  GeometryOptions geometry = config.calibration;
+  if (calibrate && !geometry.IsNominal() && geometry.selection.enabled()) {
+    auto selection = std::make_shared<TermSelectionResult>(
+        SelectTerms(geometry, robot, layout, base_train, config.seed));
+    geometry.terms = selection->terms;
+    geometry.calibrator.prior.weight = selection->prior_weight;
+    geometry.selection = TermSelectionOptions();
+    stage.selection_ = selection;
+  }
+  std::shared_ptr<KinematicModel> model = geometry.CreateModel(robot, layout);
   stage.params_ = model->NominalParameters();
-  if (calibrate && !config.calibration.IsNominal()) {
+  if (calibrate && !geometry.IsNominal()) {
     auto summary = std::make_shared<CalibrationSummary>(
-        Calibrate(*model, MakeMeasurementSet(base_train, measurement), config.calibration.calibrator));
+        Calibrate(*model, MakeMeasurementSet(base_train, measurement), geometry.calibrator));
     if (!summary->usable) {
       throw std::runtime_error("geometric calibration failed: " + summary->message);
     }
@@ -252,6 +261,11 @@ FittedPipeline FittedPipeline::FitWithGeometry(const PipelineConfig& config,
                                                const PoseDataset& train, GeometricStage geometry) {
   FittedPipeline fitted;
   fitted.config_ = config;
+  if (const TermSelectionResult* selection = geometry.selection()) {
+    fitted.config_.calibration.terms = selection->terms;
+    fitted.config_.calibration.calibrator.prior.weight = selection->prior_weight;
+    fitted.config_.calibration.selection = TermSelectionOptions();
+  }
   fitted.geometry_ = std::move(geometry);
   std::shared_ptr<Regressor> learner = MakePipelineLearner(config);
   fitted.training_rows_ = TrainWithDiffusion(config, PipelineFeatures(config, train),

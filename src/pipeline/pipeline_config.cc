@@ -42,7 +42,11 @@ std::unique_ptr<KinematicModel> GeometryOptions::CreateModel(const RobotGeometry
                                                              const MeasurementLayout& layout) const {
   // The nominal robot is predicted by the standard DH model at its nominal parameters (every
   // model gives the same positions there, up to the MCPC preset's rounded twist).
-  return CreateKinematicModel(IsNominal() ? "dh" : model, robot, layout);
+  std::unique_ptr<KinematicModel> base = CreateKinematicModel(IsNominal() ? "dh" : model, robot, layout);
+  if (IsNominal() || terms.empty()) return base;
+  std::vector<std::unique_ptr<JointErrorTerm>> made;
+  for (const ErrorTermSpec& spec : terms) made.push_back(CreateErrorTerm(spec, robot));
+  return WithErrorTerms(std::move(base), std::move(made));
 }
 
 FieldSpec GeometryOptions::ModelSpec() {
@@ -68,6 +72,12 @@ void GeometryOptions::DeclareFields(FieldVisitor* v, bool with_model) {
                                       "is refused as a wrong robot, tool point, frame or unit")
                .Above(0),
            &max_nominal_error);
+  VisitSectionList(v, Field("terms", "physical error terms appended to the model: compliance, "
+                                     "gravity_shape, harmonics (empty = geometry only)"),
+                   &terms);
+  v->Section(Field("selection", "greedy forward selection of further terms (and of "
+                                "calibration.prior.weight) by inner CV on each training part"),
+             FieldsOf(&selection));
   calibrator.DeclareFields(v);
 }
 
@@ -143,7 +153,12 @@ void PipelineConfig::Validate() const {
   PipelineConfig copy = *this;
   const std::string error = ValidateFields(FieldsOf(&copy));
   if (!error.empty()) throw InputError("pipeline: " + error);
-  if (residuals == ResidualSource::kCalibration) calibration.CreateModel();
+  if (residuals == ResidualSource::kCalibration) {
+    calibration.CreateModel();
+    for (const ErrorTermSpec& spec : calibration.selection.candidates) {
+      CreateErrorTerm(spec, calibration.Robot());
+    }
+  }
 }
 
 ConfigNode PipelineConfig::ToTree() const {

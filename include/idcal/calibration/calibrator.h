@@ -1,6 +1,6 @@
 // Geometric calibration: Levenberg-Marquardt (Ceres) on the residuals of the measured poses
 // (measurements.h: every tool point, and the orientation when it is used, weighted)
-//   minimise  sum_i rho(|r_i|^2) / 2
+//   minimise  sum_i rho(|r_i|^2) / 2  (+ the prior's ridge, PriorOptions)
 // with the parameters the data cannot determine held fixed (ceres::SubsetManifold). The
 // Jacobian is the models' analytic one. Standard deviations of the identified parameters:
 //   Cov = sigma^2 (J_f^T J_f)^-1,  sigma^2 = 2 cost / (rows - free)
@@ -47,6 +47,18 @@ struct LossOptions {
 LossOptions ParseLossSpec(const std::string& spec);
 std::string LossSpecToString(const LossOptions& loss);
 
+// A ridge toward the start (nominal) values in normalised units: with z_j = |J_j| (theta_j -
+// theta0_j), |J_j| the norm of parameter j's column of the identification Jacobian at the start
+// (the identifiability analysis' scaling), the cost gains  weight/2 sum_j z_j^2  over the free
+// link and error-term parameters (not the base correction or the tool block, whose nominal
+// values are guesses). weight compares with the squared singular values of the unit-column
+// Jacobian (1 = as strong as the best-observed direction; 1e-4 = the rank tolerance's level).
+struct PriorOptions {
+  double weight = 0.0;  // 0 = no prior
+
+  void DeclareFields(FieldVisitor* v);
+};
+
 struct CalibratorOptions {
   LinearSolverKind linear_solver = LinearSolverKind::kDenseQr;
   TrustRegionKind trust_region = TrustRegionKind::kLevenbergMarquardt;
@@ -60,6 +72,7 @@ struct CalibratorOptions {
   // Standard deviations of the identified parameters at the solution.
   bool compute_covariance = true;
   IdentifiabilityOptions identifiability;
+  PriorOptions prior;
   // Which parts of a measurement are fitted and how they are weighted.
   MeasurementOptions measurement;
 

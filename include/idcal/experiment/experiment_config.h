@@ -41,6 +41,7 @@ struct DataOptions {
 // YAML section `ablation`: a grid of config overrides, each combination run for one learner.
 struct AblationOptions {
   std::string learner = "gbdt";
+  bool tuned = false;  // tune the learner in every cell as `tuning` says (inner CV per split)
   ValueLists axes;  // config path -> values (every undeclared key of the section)
 
   void DeclareFields(FieldVisitor* v);

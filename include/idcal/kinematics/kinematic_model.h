@@ -37,7 +37,13 @@ class CostFunction;
 
 namespace idcal {
 
-enum class ParameterUnit { kMillimetre, kRadian, kDimensionless };
+enum class ParameterUnit {
+  kMillimetre,
+  kRadian,
+  kDimensionless,
+  kRadianPerNewtonMetre,  // a joint compliance
+  kKilogram,              // a payload mass
+};
 const char* ParameterUnitToString(ParameterUnit unit);
 
 struct ParameterInfo {
@@ -112,6 +118,13 @@ class KinematicModel {
   // NumParameters()).
   virtual void Evaluate(const double* params, const PoseObservation& observation,
                         double* residual, double* jacobian) const = 0;
+  // Evaluate, and in `joint_jacobian` (not null; row-major, NumResiduals() x NumJoints()) the
+  // derivative of the residual by the joint angles at observation.q: what a joint-space error
+  // term (error_terms.h) chains with. `jacobian` may be null. The chain models compute it
+  // analytically; this default by central differences of Evaluate.
+  virtual void EvaluateWithJoints(const double* params, const PoseObservation& observation,
+                                  double* residual, double* jacobian,
+                                  double* joint_jacobian) const;
   // A Ceres cost function over BlockSizes() computing Evaluate, holding its own copy of the
   // model. The caller owns the result (a ceres::Problem takes it over). Throws
   // std::invalid_argument on an observation of the wrong shape.

@@ -17,6 +17,8 @@ struct SyntheticRobotOptions {
   double length_error_mm = 0.5;
   double angle_error_rad = 1e-3;
   double dimensionless_error = 1e-3;
+  double compliance_error = 0.0;  // [rad/(N m)] (error terms)
+  double mass_error_kg = 0.0;
   // Standard deviation of the Gaussian noise added to each measured coordinate [mm].
   double noise_mm = 0.0;
   // Range of the uniformly drawn joint angles [rad], used for every joint.

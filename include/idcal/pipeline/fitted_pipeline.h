@@ -83,6 +83,8 @@ class GeometricStage {
   const Eigen::VectorXd& parameters() const { return params_; }
   // Null unless this stage was calibrated by Fit.
   const CalibrationSummary* calibration() const { return calibration_.get(); }
+  // Null unless Fit ran a term selection (calibration.selection); the model has its terms.
+  const TermSelectionResult* selection() const { return selection_.get(); }
   // Null unless a registration was made (or restored).
   const Registration* registration() const { return registration_.get(); }
   PoseFrame frame() const { return frame_; }
@@ -98,6 +100,7 @@ class GeometricStage {
   Eigen::VectorXd params_;
   std::shared_ptr<const CalibrationSummary> calibration_;
   std::shared_ptr<const Registration> registration_;
+  std::shared_ptr<const TermSelectionResult> selection_;
   std::vector<std::string> warnings_;
 };
 
@@ -117,6 +120,8 @@ class FittedPipeline {
   // The learner's input features of `data`.
   Eigen::MatrixXd Features(const PoseDataset& data) const;
 
+  // The configuration as fitted: a term selection's choice replaces calibration.selection by
+  // the terms and prior weight it chose (what a bundle stores and re-creates).
   const PipelineConfig& config() const { return config_; }
   const GeometricStage& geometry() const { return geometry_; }
   const Regressor& learner() const { return *learner_; }

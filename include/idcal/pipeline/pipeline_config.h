@@ -17,7 +17,9 @@
 #include "idcal/core/params.h"
 #include "idcal/diffusion/diffusion_enhancer.h"
 #include "idcal/kinematics/kinematic_model.h"
+#include "idcal/kinematics/error_terms.h"
 #include "idcal/kinematics/robot_geometry.h"
+#include "idcal/pipeline/term_selection.h"
 
 namespace idcal {
 
@@ -49,6 +51,11 @@ struct GeometryOptions {
   // A mean nominal error [mm] above this (after the registration, with instrument-frame data) is
   // refused as a wrong robot, tool point, frame or unit rather than calibrated.
   double max_nominal_error = 50.0;
+  // Physical error terms appended to the model (error_terms.h); empty = geometry only.
+  std::vector<ErrorTermSpec> terms;
+  // Greedy choice of further terms (and of the prior's weight) by inner CV on each training
+  // part (term_selection.h).
+  TermSelectionOptions selection;
   CalibratorOptions calibrator;
   // The robot description `robot` names, once loaded (robot files are read where configs are
   // read; a bundle stores it). Not a config key.
@@ -60,9 +67,10 @@ struct GeometryOptions {
   RobotGeometry Description() const;
   // Description() with the tool point override applied.
   RobotGeometry Robot() const;
-  // The model whose positions this geometry predicts: the named one, or the standard DH model of
-  // the nominal robot when IsNominal(), for measurements of `layout`; of `robot` when given (a
-  // registered one), else of Robot(). Throws InputError on a bad name or robot.
+  // The model whose positions this geometry predicts: the named one with `terms` appended, or the
+  // standard DH model of the nominal robot when IsNominal(), for measurements of `layout`; of
+  // `robot` when given (a registered one), else of Robot(). Throws InputError on a bad name,
+  // robot or term.
   std::unique_ptr<KinematicModel> CreateModel(const MeasurementLayout& layout = {}) const;
   std::unique_ptr<KinematicModel> CreateModel(const RobotGeometry& robot,
                                               const MeasurementLayout& layout) const;

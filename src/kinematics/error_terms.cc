@@ -1,0 +1,527 @@
+#include "idcal/kinematics/error_terms.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <utility>
+
+#include <ceres/dynamic_numeric_diff_cost_function.h>
+#include <Eigen/Geometry>
+
+#include "idcal/core/error.h"
+
+namespace idcal {
+
+namespace {
+
+constexpr double kStandardGravity = 9.80665;  // m/s^2
+
+const std::vector<std::string>& Kinds() {
+  static const std::vector<std::string> kinds = {"compliance", "gravity_shape", "harmonics"};
+  return kinds;
+}
+
+std::string JoinInts(const std::vector<int>& values) {
+  std::string out;
+  for (int v : values) out += (out.empty() ? "" : ",") + std::to_string(v);
+  return out;
+}
+
+// Trans(t) Rz Ry Rx of a six-vector tx, ty, tz, rx, ry, rz.
+Eigen::Isometry3d PoseOf(const std::vector<double>& p) {
+  Eigen::Isometry3d x = Eigen::Isometry3d::Identity();
+  x.translation() = Eigen::Vector3d(p[0], p[1], p[2]);
+  x.linear() = (Eigen::AngleAxisd(p[5], Eigen::Vector3d::UnitZ()) *
+                Eigen::AngleAxisd(p[4], Eigen::Vector3d::UnitY()) *
+                Eigen::AngleAxisd(p[3], Eigen::Vector3d::UnitX()))
+                   .toRotationMatrix();
+  return x;
+}
+
+// The nominal chain at q: axis and origin of every joint, every link's centre of mass and the
+// flange frame, in the base frame [mm].
+struct GravityFrames {
+  std::vector<Eigen::Vector3d> axis, origin, com;
+  Eigen::Isometry3d flange = Eigen::Isometry3d::Identity();
+};
+
+GravityFrames FramesAt(const RobotGeometry& robot, const double* q) {
+  const int n = robot.NumJoints();
+  GravityFrames out;
+  Eigen::Isometry3d x = PoseOf(robot.base);
+  for (int i = 0; i < n; ++i) {
+    out.axis.push_back(x.linear().col(2));
+    out.origin.push_back(x.translation());
+    Eigen::Isometry3d link = Eigen::Isometry3d::Identity();
+    link.rotate(Eigen::AngleAxisd(q[i] + robot.theta_offset[i], Eigen::Vector3d::UnitZ()));
+    link.translate(Eigen::Vector3d(robot.a[i], 0, robot.d[i]));
+    link.rotate(Eigen::AngleAxisd(robot.alpha[i], Eigen::Vector3d::UnitX()));
+    x = x * link;
+    out.com.push_back(robot.links.empty() ? x.translation() : x * robot.links[i].com);
+  }
+  out.flange = x * PoseOf(robot.flange);
+  return out;
+}
+
+// w_i = g0 (g x z_i) / 1000: tau_i = m (c - o_i) . w_i [N m] for a mass m [kg] at c [mm].
+Eigen::Vector3d TorqueArm(const Eigen::Vector3d& gravity, const Eigen::Vector3d& axis) {
+  return kStandardGravity * 1e-3 * gravity.cross(axis);
+}
+
+std::vector<int> CheckedJoints(const ErrorTermSpec& spec, int n, std::vector<int> defaults) {
+  std::vector<int> joints = spec.joints.empty() ? std::move(defaults) : spec.joints;
+  std::sort(joints.begin(), joints.end());
+  for (size_t k = 0; k < joints.size(); ++k) {
+    if (joints[k] < 1 || joints[k] > n) {
+      throw InputError("calibration.terms: " + spec.kind + " joint " + std::to_string(joints[k]) +
+                       " is not a joint of this " + std::to_string(n) + "-joint robot");
+    }
+    if (k > 0 && joints[k] == joints[k - 1]) {
+      throw InputError("calibration.terms: " + spec.kind + " lists joint " +
+                       std::to_string(joints[k]) + " twice");
+    }
+  }
+  if (joints.empty()) throw InputError("calibration.terms: " + spec.kind + " selects no joint");
+  return joints;
+}
+
+std::vector<int> Range(int from, int to) {
+  std::vector<int> out;
+  for (int j = from; j <= to; ++j) out.push_back(j);
+  return out;
+}
+
+class TermBase : public JointErrorTerm {
+ public:
+  TermBase(ErrorTermSpec spec, int num_joints) : spec_(std::move(spec)), n_(num_joints) {}
+  const ErrorTermSpec& Spec() const override { return spec_; }
+  const std::vector<ParameterInfo>& Parameters() const override { return params_; }
+  Eigen::VectorXd NominalParameters() const override { return nominal_; }
+
+ protected:
+  void Add(const std::string& name, ParameterUnit unit, double nominal = 0.0) {
+    params_.push_back({name, unit});
+    nominal_.conservativeResize(nominal_.size() + 1);
+    nominal_(nominal_.size() - 1) = nominal;
+  }
+  // Clears the n x m Jacobian.
+  void ZeroJacobian(double* jacobian) const {
+    if (jacobian != nullptr) std::fill(jacobian, jacobian + n_ * NumParameters(), 0.0);
+  }
+
+  ErrorTermSpec spec_;
+  int n_;
+  std::vector<int> joints_;  // 1-based, ascending
+  std::vector<ParameterInfo> params_;
+  Eigen::VectorXd nominal_;
+};
+
+class ComplianceTerm final : public TermBase {
+ public:
+  ComplianceTerm(const ErrorTermSpec& spec, const RobotGeometry& robot)
+      : TermBase(spec, robot.NumJoints()), robot_(robot) {
+    if (!robot.HasMasses()) {
+      throw InputError("calibration.terms: compliance needs the link masses and centres of mass "
+                       "of robot '" + robot.name + "' (its file has no `links`); gravity_shape "
+                       "needs none");
+    }
+    if (spec.payload && !(spec.start > 0)) {
+      throw InputError("calibration.terms: compliance with payload: true needs start > 0 (the "
+                       "payload's columns are k_i times the lever arm and vanish at k = 0)");
+    }
+    if (spec.gravity.norm() < 1e-9) throw InputError("calibration.terms: gravity direction is zero");
+    gravity_ = spec.gravity.normalized();
+    joints_ = CheckedJoints(spec, n_, Range(2, n_));
+    for (int j : joints_) Add("k" + std::to_string(j), ParameterUnit::kRadianPerNewtonMetre, spec.start);
+    if (spec.payload) {
+      payload_ = NumParameters();
+      Add("payload_mass", ParameterUnit::kKilogram, robot.payload.mass);
+      Add("payload_cx", ParameterUnit::kMillimetre, robot.payload.com(0));
+      Add("payload_cy", ParameterUnit::kMillimetre, robot.payload.com(1));
+      Add("payload_cz", ParameterUnit::kMillimetre, robot.payload.com(2));
+      robot_.payload = LinkInertia();  // the parameters carry it
+    }
+  }
+
+  void Offsets(const double* theta, const double* q, double* dq, double* jacobian) const override {
+    ZeroJacobian(jacobian);
+    const GravityFrames f = FramesAt(robot_, q);
+    const int m = NumParameters();
+    Eigen::Vector3d payload_com = Eigen::Vector3d::Zero();
+    double payload_mass = 0.0;
+    if (payload_ >= 0) {
+      payload_mass = theta[payload_];
+      payload_com = f.flange * Eigen::Vector3d(theta[payload_ + 1], theta[payload_ + 2],
+                                               theta[payload_ + 3]);
+    }
+    for (size_t c = 0; c < joints_.size(); ++c) {
+      const int i = joints_[c] - 1;
+      const Eigen::Vector3d w = TorqueArm(gravity_, f.axis[i]);
+      double tau = Torque(f, i, w);
+      if (payload_ >= 0) tau += payload_mass * (payload_com - f.origin[i]).dot(w);
+      dq[i] += theta[c] * tau;
+      if (jacobian == nullptr) continue;
+      double* row = jacobian + i * m;
+      row[c] = tau;
+      if (payload_ >= 0) {
+        row[payload_] = theta[c] * (payload_com - f.origin[i]).dot(w);
+        const Eigen::Vector3d dc = theta[c] * payload_mass * (f.flange.linear().transpose() * w);
+        for (int a = 0; a < 3; ++a) row[payload_ + 1 + a] = dc(a);
+      }
+    }
+  }
+
+  std::unique_ptr<JointErrorTerm> Clone() const override {
+    return std::make_unique<ComplianceTerm>(*this);
+  }
+
+  // Torque [N m] about joint i (0-based) of the links beyond it and the fixed payload.
+  double Torque(const GravityFrames& f, int i, const Eigen::Vector3d& w) const {
+    double tau = 0.0;
+    for (int j = i; j < n_; ++j) tau += robot_.links[j].mass * (f.com[j] - f.origin[i]).dot(w);
+    if (robot_.payload.mass != 0.0) {
+      tau += robot_.payload.mass * (f.flange * robot_.payload.com - f.origin[i]).dot(w);
+    }
+    return tau;
+  }
+
+ private:
+  RobotGeometry robot_;
+  Eigen::Vector3d gravity_;
+  int payload_ = -1;
+};
+
+class GravityShapeTerm final : public TermBase {
+ public:
+  GravityShapeTerm(const ErrorTermSpec& spec, int n) : TermBase(spec, n) {
+    joints_ = CheckedJoints(spec, n_, Range(2, std::min(4, n_)));
+    for (size_t a = 0; a < joints_.size(); ++a) {
+      for (size_t b = a; b < joints_.size(); ++b) {
+        const std::string tag = "gs" + std::to_string(joints_[a]) + "_";
+        Add(tag + "c" + std::to_string(joints_[b]), ParameterUnit::kRadian);
+        Add(tag + "s" + std::to_string(joints_[b]), ParameterUnit::kRadian);
+      }
+    }
+  }
+
+  void Offsets(const double* theta, const double* q, double* dq, double* jacobian) const override {
+    ZeroJacobian(jacobian);
+    const size_t count = joints_.size();
+    std::vector<double> cs(count), sn(count);
+    double sum = 0.0;
+    for (size_t k = 0; k < count; ++k) {
+      sum += q[joints_[k] - 1];
+      cs[k] = std::cos(sum);
+      sn[k] = std::sin(sum);
+    }
+    int p = 0;
+    for (size_t a = 0; a < count; ++a) {
+      const int i = joints_[a] - 1;
+      for (size_t b = a; b < count; ++b, p += 2) {
+        dq[i] += theta[p] * cs[b] + theta[p + 1] * sn[b];
+        if (jacobian != nullptr) {
+          jacobian[i * NumParameters() + p] = cs[b];
+          jacobian[i * NumParameters() + p + 1] = sn[b];
+        }
+      }
+    }
+  }
+
+  std::unique_ptr<JointErrorTerm> Clone() const override {
+    return std::make_unique<GravityShapeTerm>(*this);
+  }
+};
+
+class HarmonicsTerm final : public TermBase {
+ public:
+  HarmonicsTerm(const ErrorTermSpec& spec, int n) : TermBase(spec, n) {
+    joints_ = CheckedJoints(spec, n_, Range(2, n_));
+    if (spec.orders.empty()) throw InputError("calibration.terms: harmonics needs orders");
+    for (int h : spec.orders) {
+      if (h < 1 || h > 8) {
+        throw InputError("calibration.terms: harmonics order " + std::to_string(h) +
+                         " is not in [1, 8]");
+      }
+    }
+    for (int j : joints_) {
+      for (int h : spec.orders) {
+        const std::string tag = "h" + std::to_string(j) + "_";
+        Add(tag + "s" + std::to_string(h), ParameterUnit::kRadian);
+        Add(tag + "c" + std::to_string(h), ParameterUnit::kRadian);
+      }
+    }
+  }
+
+  void Offsets(const double* theta, const double* q, double* dq, double* jacobian) const override {
+    ZeroJacobian(jacobian);
+    int p = 0;
+    for (int j : joints_) {
+      const int i = j - 1;
+      for (int h : spec_.orders) {
+        const double s = std::sin(h * q[i]), c = std::cos(h * q[i]);
+        dq[i] += theta[p] * s + theta[p + 1] * c;
+        if (jacobian != nullptr) {
+          jacobian[i * NumParameters() + p] = s;
+          jacobian[i * NumParameters() + p + 1] = c;
+        }
+        p += 2;
+      }
+    }
+  }
+
+  std::unique_ptr<JointErrorTerm> Clone() const override {
+    return std::make_unique<HarmonicsTerm>(*this);
+  }
+};
+
+// A geometric model with joint-space terms appended (see WithErrorTerms).
+class TermModel final : public KinematicModel {
+ public:
+  TermModel(std::unique_ptr<KinematicModel> base,
+            std::vector<std::unique_ptr<JointErrorTerm>> terms)
+      : base_(std::move(base)) {
+    params_ = base_->Parameters();
+    nominal_ = base_->NominalParameters();
+    blocks_ = base_->BlockSizes();
+    priority_ = base_->IdentificationPriority();
+    for (auto& term : terms) {
+      const int first = static_cast<int>(params_.size());
+      first_.push_back(first);
+      for (const ParameterInfo& info : term->Parameters()) {
+        for (const ParameterInfo& existing : params_) {
+          if (existing.name == info.name) {
+            throw InputError("calibration.terms: parameter '" + info.name +
+                             "' appears twice (a joint selected by two terms of one kind?)");
+          }
+        }
+        params_.push_back(info);
+      }
+      nominal_.conservativeResize(static_cast<Eigen::Index>(params_.size()));
+      nominal_.tail(term->NumParameters()) = term->NominalParameters();
+      blocks_.push_back(term->NumParameters());
+      for (int k = 0; k < term->NumParameters(); ++k) priority_.push_back(first + k);
+      terms_.push_back(std::shared_ptr<const JointErrorTerm>(std::move(term)));
+    }
+  }
+
+  const std::string& Name() const override { return base_->Name(); }
+  const std::string& RobotName() const override { return base_->RobotName(); }
+  int NumJoints() const override { return base_->NumJoints(); }
+  const MeasurementLayout& Layout() const override { return base_->Layout(); }
+  const std::vector<ParameterInfo>& Parameters() const override { return params_; }
+  std::vector<int> BlockSizes() const override { return blocks_; }
+  const Eigen::VectorXd& NominalParameters() const override { return nominal_; }
+  std::vector<int> IdentificationPriority() const override { return priority_; }
+  int ToolPointIndex(int k) const override { return base_->ToolPointIndex(k); }
+  int ToolRotationIndex() const override { return base_->ToolRotationIndex(); }
+  const Eigen::Matrix3d& NominalToolRotation() const override {
+    return base_->NominalToolRotation();
+  }
+
+  Eigen::Vector3d Point(const double* params, const double* q, int k) const override {
+    const Eigen::VectorXd actual = Actual(params, q, nullptr);
+    return base_->Point(params, actual.data(), k);
+  }
+  void LastFrame(const double* params, const double* q, Eigen::Matrix3d* rotation,
+                 Eigen::Vector3d* origin) const override {
+    const Eigen::VectorXd actual = Actual(params, q, nullptr);
+    base_->LastFrame(params, actual.data(), rotation, origin);
+  }
+  Eigen::Matrix3d Orientation(const double* params, const double* q) const override {
+    const Eigen::VectorXd actual = Actual(params, q, nullptr);
+    return base_->Orientation(params, actual.data());
+  }
+
+  void Evaluate(const double* params, const PoseObservation& observation, double* residual,
+                double* jacobian) const override {
+    thread_local PoseObservation moved;
+    thread_local std::vector<Eigen::MatrixXd> term_jacobians;
+    moved.points = observation.points;
+    moved.rotation = observation.rotation;
+    moved.point_weights = observation.point_weights;
+    moved.rotation_weights = observation.rotation_weights;
+    moved.q = Actual(params, observation.q.data(), jacobian != nullptr ? &term_jacobians : nullptr);
+    if (jacobian == nullptr) {
+      base_->Evaluate(params, moved, residual, nullptr);
+      return;
+    }
+    const int rows = Layout().NumResiduals(), n = NumJoints();
+    const int nb = base_->NumParameters(), total = NumParameters();
+    thread_local std::vector<double> jb, jq;
+    jb.resize(static_cast<size_t>(rows) * nb);
+    jq.resize(static_cast<size_t>(rows) * n);
+    base_->EvaluateWithJoints(params, moved, residual, jb.data(), jq.data());
+    using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+    Eigen::Map<RowMajor> J(jacobian, rows, total);
+    J.leftCols(nb) = Eigen::Map<const RowMajor>(jb.data(), rows, nb);
+    const Eigen::Map<const RowMajor> Jq(jq.data(), rows, n);
+    for (size_t t = 0; t < terms_.size(); ++t) {
+      J.middleCols(first_[t], terms_[t]->NumParameters()) = Jq * term_jacobians[t];
+    }
+  }
+
+  ceres::CostFunction* NewAutoDiffPositionResidual(const Eigen::VectorXd& q,
+                                                   const Eigen::Vector3d& measured) const override {
+    // The reference Jacobian of a model with terms: central differences of the position (the
+    // base chain's templates take the joint angles as constants).
+    struct Functor {
+      std::shared_ptr<const KinematicModel> model;
+      Eigen::VectorXd q;
+      Eigen::Vector3d measured;
+      bool operator()(double const* const* blocks, double* residual) const {
+        const Eigen::Vector3d p = model->Point(blocks[0], q.data(), 0);
+        for (int k = 0; k < 3; ++k) residual[k] = p(k) - measured(k);
+        return true;
+      }
+    };
+    auto* cost = new ceres::DynamicNumericDiffCostFunction<Functor, ceres::CENTRAL>(
+        new Functor{std::shared_ptr<const KinematicModel>(Clone()), q, measured});
+    cost->AddParameterBlock(NumParameters());
+    cost->SetNumResiduals(3);
+    return cost;
+  }
+
+  std::unique_ptr<KinematicModel> Clone() const override {
+    return std::make_unique<TermModel>(*this);
+  }
+
+  TermModel(const TermModel& other)
+      : base_(other.base_->Clone()),
+        terms_(other.terms_),
+        first_(other.first_),
+        params_(other.params_),
+        nominal_(other.nominal_),
+        blocks_(other.blocks_),
+        priority_(other.priority_) {}
+
+  const KinematicModel& base() const { return *base_; }
+  std::vector<const JointErrorTerm*> terms() const {
+    std::vector<const JointErrorTerm*> out;
+    for (const auto& t : terms_) out.push_back(t.get());
+    return out;
+  }
+
+ private:
+  // q + sum of the terms' offsets; each term's d dq / d theta into `jacobians` when not null.
+  Eigen::VectorXd Actual(const double* params, const double* q,
+                         std::vector<Eigen::MatrixXd>* jacobians) const {
+    const int n = NumJoints();
+    Eigen::VectorXd actual = Eigen::Map<const Eigen::VectorXd>(q, n);
+    Eigen::VectorXd dq = Eigen::VectorXd::Zero(n);
+    if (jacobians != nullptr) jacobians->resize(terms_.size());
+    for (size_t t = 0; t < terms_.size(); ++t) {
+      double* jac = nullptr;
+      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rowmajor;
+      if (jacobians != nullptr) {
+        rowmajor.resize(n, terms_[t]->NumParameters());
+        jac = rowmajor.data();
+      }
+      terms_[t]->Offsets(params + first_[t], q, dq.data(), jac);
+      if (jacobians != nullptr) (*jacobians)[t] = rowmajor;
+    }
+    return actual + dq;
+  }
+
+  std::unique_ptr<KinematicModel> base_;
+  std::vector<std::shared_ptr<const JointErrorTerm>> terms_;
+  std::vector<int> first_;
+  std::vector<ParameterInfo> params_;
+  Eigen::VectorXd nominal_;
+  std::vector<int> blocks_;
+  std::vector<int> priority_;
+};
+
+}  // namespace
+
+void ErrorTermSpec::DeclareFields(FieldVisitor* v) {
+  v->Visit(Field("kind", "error term: compliance (gravity torques from the robot's masses times a "
+                         "compliance per joint), gravity_shape (cos/sin of joint sums), "
+                         "harmonics (sin/cos of h q per joint)")
+               .Choices(Kinds())
+               .Required(),
+           &kind);
+  v->Visit(Field("joints", "joints (1-based) the term corrects; empty = the kind's default "
+                           "(compliance, harmonics: 2..n; gravity_shape: 2..4)")
+               .Range(1, 64)
+               .OrEmpty()
+               .Nullable(),
+           &joints);
+  v->Visit(Field("orders", "harmonics: the orders h of sin(h q), cos(h q)").Range(1, 8).MinItems(1),
+           &orders);
+  v->Visit(Field("payload", "compliance: payload mass [kg] and centre [mm, flange frame] as "
+                            "parameters (start from the robot file's payload)"),
+           &payload);
+  v->Visit(Field("start", "compliance: start value of each compliance [rad/(N m)] (> 0 with "
+                          "payload: true)")
+               .Min(0),
+           &start);
+  VisitVector3(v, Field("gravity", "compliance: direction of gravity in the robot's base frame"),
+               &gravity);
+}
+
+std::string ErrorTermSpec::Label() const {
+  std::string out = kind + "(" + (joints.empty() ? std::string("default") : JoinInts(joints));
+  if (kind == "harmonics") out += "; " + JoinInts(orders);
+  if (kind == "compliance" && payload) out += "; payload";
+  return out + ")";
+}
+
+bool ErrorTermSpec::operator==(const ErrorTermSpec& o) const {
+  return kind == o.kind && joints == o.joints && orders == o.orders && payload == o.payload &&
+         start == o.start && gravity == o.gravity;
+}
+
+std::vector<std::string> ErrorTermNames() { return Kinds(); }
+
+std::unique_ptr<JointErrorTerm> CreateErrorTerm(const ErrorTermSpec& spec,
+                                                const RobotGeometry& robot) {
+  if (spec.kind == "compliance") return std::make_unique<ComplianceTerm>(spec, robot);
+  if (spec.kind == "gravity_shape") return std::make_unique<GravityShapeTerm>(spec, robot.NumJoints());
+  if (spec.kind == "harmonics") return std::make_unique<HarmonicsTerm>(spec, robot.NumJoints());
+  throw InputError("unknown error term '" + spec.kind + "' (valid: " + JoinNames(Kinds()) + ")");
+}
+
+Eigen::VectorXd GravityTorques(const RobotGeometry& robot, const Eigen::VectorXd& q,
+                               const Eigen::Vector3d& gravity) {
+  if (q.size() != robot.NumJoints()) {
+    throw std::invalid_argument("GravityTorques: robot '" + robot.name + "' has " +
+                                std::to_string(robot.NumJoints()) + " joints, q has " +
+                                std::to_string(q.size()));
+  }
+  if (!robot.HasMasses()) {
+    throw InputError("gravity torques need the link masses of robot '" + robot.name + "'");
+  }
+  ErrorTermSpec spec;
+  spec.kind = "compliance";
+  spec.gravity = gravity;
+  spec.joints = Range(1, robot.NumJoints());
+  const ComplianceTerm term(spec, robot);
+  const GravityFrames f = FramesAt(robot, q.data());
+  Eigen::VectorXd tau(robot.NumJoints());
+  for (int i = 0; i < robot.NumJoints(); ++i) {
+    tau(i) = term.Torque(f, i, TorqueArm(gravity.normalized(), f.axis[i]));
+  }
+  return tau;
+}
+
+std::unique_ptr<KinematicModel> WithErrorTerms(std::unique_ptr<KinematicModel> base,
+                                               std::vector<std::unique_ptr<JointErrorTerm>> terms) {
+  if (terms.empty()) return base;
+  if (dynamic_cast<const TermModel*>(base.get()) != nullptr) {
+    throw std::invalid_argument("WithErrorTerms: the model already has terms");
+  }
+  return std::make_unique<TermModel>(std::move(base), std::move(terms));
+}
+
+const KinematicModel& GeometricPart(const KinematicModel& model) {
+  const auto* with_terms = dynamic_cast<const TermModel*>(&model);
+  return with_terms != nullptr ? with_terms->base() : model;
+}
+
+std::vector<const JointErrorTerm*> ErrorTermsOf(const KinematicModel& model) {
+  const auto* with_terms = dynamic_cast<const TermModel*>(&model);
+  return with_terms != nullptr ? with_terms->terms() : std::vector<const JointErrorTerm*>();
+}
+
+}  // namespace idcal
