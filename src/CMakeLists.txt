@@ -92,6 +92,8 @@ add_library(idcal_regression
   regression/svr_regressor.cc
   regression/mlp_regressor.cc
   regression/gpr_regressor.cc
+  regression/kernel_ridge_regressor.cc
+  regression/ensemble_regressor.cc
   regression/regressor_factory.cc
 )
 add_library(idcal::regression ALIAS idcal_regression)

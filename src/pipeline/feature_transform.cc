@@ -3,8 +3,11 @@
 #include <functional>
 #include <utility>
 
+#include <cmath>
+
 #include "idcal/core/error.h"
 #include "idcal/core/fields.h"
+#include "idcal/kinematics/error_terms.h"
 
 namespace idcal {
 namespace {
@@ -51,11 +54,88 @@ class ExtraColumn final : public FeatureTransform {
   std::string name_, column_;
 };
 
+// gravity_torques: the gravity torque [N m] about every joint at the commanded q, from the
+// pipeline robot's link masses and centres (error_terms.h): what a compliant joint deflects by.
+class GravityTorqueFeatures final : public FeatureTransform {
+ public:
+  const std::string& Name() const override { return name_; }
+  Eigen::MatrixXd Compute(const PoseDataset& data, const FeatureContext& context) const override {
+    const RobotGeometry& robot = Robot(context);
+    Eigen::MatrixXd out(data.NumPoses(), data.NumJoints());
+    for (int i = 0; i < data.NumPoses(); ++i) {
+      out.row(i) = GravityTorques(robot, data.q.row(i).transpose()).transpose();
+    }
+    return out;
+  }
+  std::vector<std::string> ColumnNames(const PoseDataset& data,
+                                       const FeatureContext&) const override {
+    std::vector<std::string> names;
+    for (int j = 1; j <= data.NumJoints(); ++j) names.push_back("tau" + std::to_string(j));
+    return names;
+  }
+
+ private:
+  const RobotGeometry& Robot(const FeatureContext& context) const {
+    if (context.robot == nullptr || !context.robot->HasMasses()) {
+      throw InputError("feature 'gravity_torques' needs the link masses of the robot (its file "
+                       "has no `links`)");
+    }
+    return *context.robot;
+  }
+  std::string name_ = "gravity_torques";
+};
+
+// joint_sum_trig: sin and cos of every joint angle and of the partial sums q2 + ... + qk
+// (k = 3..n), the arguments of the gravity terms of an arm whose first axis is vertical.
+class JointSumTrig final : public FeatureTransform {
+ public:
+  const std::string& Name() const override { return name_; }
+  Eigen::MatrixXd Compute(const PoseDataset& data, const FeatureContext&) const override {
+    const int n = data.NumJoints();
+    const int width = 2 * n + 2 * std::max(0, n - 2);
+    Eigen::MatrixXd out(data.NumPoses(), width);
+    for (int i = 0; i < data.NumPoses(); ++i) {
+      int c = 0;
+      for (int j = 0; j < n; ++j) {
+        out(i, c++) = std::sin(data.q(i, j));
+        out(i, c++) = std::cos(data.q(i, j));
+      }
+      double sum = n > 1 ? data.q(i, 1) : 0.0;
+      for (int k = 2; k < n; ++k) {
+        sum += data.q(i, k);
+        out(i, c++) = std::sin(sum);
+        out(i, c++) = std::cos(sum);
+      }
+    }
+    return out;
+  }
+  std::vector<std::string> ColumnNames(const PoseDataset& data,
+                                       const FeatureContext&) const override {
+    std::vector<std::string> names;
+    const int n = data.NumJoints();
+    for (int j = 1; j <= n; ++j) {
+      names.push_back("sin_q" + std::to_string(j));
+      names.push_back("cos_q" + std::to_string(j));
+    }
+    for (int k = 3; k <= n; ++k) {
+      names.push_back("sin_q2_" + std::to_string(k));
+      names.push_back("cos_q2_" + std::to_string(k));
+    }
+    return names;
+  }
+
+ private:
+  std::string name_ = "joint_sum_trig";
+};
+
 using Creator = std::function<std::unique_ptr<FeatureTransform>()>;
 
 const std::vector<std::pair<std::string, Creator>>& Table() {
   static const std::vector<std::pair<std::string, Creator>> table = {
       {"q", [] { return std::make_unique<JointAngles>(); }},
+      {"gravity_torques", [] { return std::make_unique<GravityTorqueFeatures>(); }},
+      {"joint_sum_trig", [] { return std::make_unique<JointSumTrig>(); }},
+      {"temperature", [] { return std::make_unique<ExtraColumn>("temperature"); }},
   };
   return table;
 }

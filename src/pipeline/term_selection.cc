@@ -61,6 +61,22 @@ double CrossValidate(const GeometryOptions& base, const std::vector<ErrorTermSpe
   return sum / static_cast<double>(folds.size());
 }
 
+// Whether `candidate` has a parameter of one of `terms` (the same kind on a common joint: the
+// second copy would say nothing new).
+bool Overlaps(const ErrorTermSpec& candidate, const std::vector<ErrorTermSpec>& terms,
+              const RobotGeometry& robot) {
+  const std::unique_ptr<JointErrorTerm> made = CreateErrorTerm(candidate, robot);
+  for (const ErrorTermSpec& spec : terms) {
+    const std::unique_ptr<JointErrorTerm> other = CreateErrorTerm(spec, robot);
+    for (const ParameterInfo& a : made->Parameters()) {
+      for (const ParameterInfo& b : other->Parameters()) {
+        if (a.name == b.name) return true;
+      }
+    }
+  }
+  return false;
+}
+
 }  // namespace
 
 TermSelectionResult SelectTerms(const GeometryOptions& options, const RobotGeometry& robot,
@@ -102,6 +118,7 @@ TermSelectionResult SelectTerms(const GeometryOptions& options, const RobotGeome
     double best = std::numeric_limits<double>::infinity(), best_weight = 0;
     size_t best_index = 0, best_log = 0;
     for (size_t c = 0; c < remaining.size(); ++c) {
+      if (Overlaps(remaining[c], result.terms, robot)) continue;
       std::vector<ErrorTermSpec> terms = result.terms;
       terms.push_back(remaining[c]);
       double weight = 0;
@@ -114,7 +131,7 @@ TermSelectionResult SelectTerms(const GeometryOptions& options, const RobotGeome
         best_weight = weight;
       }
     }
-    if (!(best < result.cv_mean_mm * (1.0 - sel.min_gain))) break;
+    if (!(best < result.cv_mean_mm * (1.0 - sel.min_gain))) break;  // (also: nothing left)
     result.terms.push_back(remaining[best_index]);
     result.cv_mean_mm = best;
     result.prior_weight = best_weight;

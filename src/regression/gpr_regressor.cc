@@ -164,6 +164,9 @@ struct LmlProblem {
   const Eigen::VectorXd* t = nullptr;
   const Eigen::VectorXd* w = nullptr;
   nlopt::opt* opt = nullptr;
+  // Hyper-prior: log theta_i ~ N(centre_i, sd^2) when sd > 0 (MAP instead of ML).
+  const Eigen::VectorXd* prior_centre = nullptr;
+  double prior_sd = 0.0;
   double best_lml = -std::numeric_limits<double>::infinity();
   std::vector<double> best_theta;
   std::exception_ptr error;
@@ -173,8 +176,15 @@ struct LmlProblem {
 double NegativeLml(unsigned n, const double* theta, double* grad, void* data) {
   LmlProblem* problem = static_cast<LmlProblem*>(data);
   try {
-    const double lml =
-        Evaluate(problem->kernel, *problem->X, *problem->t, *problem->w, theta, grad).lml;
+    double lml = Evaluate(problem->kernel, *problem->X, *problem->t, *problem->w, theta, grad).lml;
+    if (problem->prior_sd > 0) {
+      const double inv = 1.0 / (problem->prior_sd * problem->prior_sd);
+      for (unsigned i = 0; i < n; ++i) {
+        const double z = theta[i] - (*problem->prior_centre)(i);
+        lml -= 0.5 * z * z * inv;
+        if (grad != nullptr) grad[i] -= z * inv;
+      }
+    }
     if (grad != nullptr) {
       for (unsigned i = 0; i < n; ++i) grad[i] = -grad[i];
     }
@@ -193,6 +203,13 @@ double NegativeLml(unsigned n, const double* theta, double* grad, void* data) {
     problem->opt->force_stop();
     return std::numeric_limits<double>::max();
   }
+}
+
+// The log hyper-prior (up to a constant) at theta: 0 without one.
+double LogHyperPrior(const GprOptions& options, const Eigen::VectorXd& theta,
+                     const Eigen::VectorXd& centre) {
+  if (!(options.hyper_prior_sd > 0)) return 0.0;
+  return -0.5 * (theta - centre).squaredNorm() / (options.hyper_prior_sd * options.hyper_prior_sd);
 }
 
 // The start and the n_restarts restart points of the header.
@@ -215,6 +232,7 @@ Eigen::VectorXd SearchHyperParameters(const GprOptions& options, const Eigen::Ma
                                       const Eigen::VectorXd& t, const Eigen::VectorXd& w,
                                       const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
                                       const std::vector<Eigen::VectorXd>& starts,
+                                      const Eigen::VectorXd& prior_centre,
                                       double* lml = nullptr) {
   const Eigen::Index n = lower.size();
   Eigen::VectorXd best = starts.front();
@@ -229,6 +247,8 @@ Eigen::VectorXd SearchHyperParameters(const GprOptions& options, const Eigen::Ma
     problem.t = &t;
     problem.w = &w;
     problem.opt = &opt;
+    problem.prior_centre = &prior_centre;
+    problem.prior_sd = options.hyper_prior_sd;
     opt.set_lower_bounds(lower_bounds);
     opt.set_upper_bounds(upper_bounds);
     opt.set_min_objective(NegativeLml, &problem);
@@ -306,6 +326,10 @@ void GprOptions::DeclareFields(FieldVisitor* v) {
            &optimize);
   v->Visit(Field("n_restarts", "extra optimiser starts drawn in the log-bounds").Range(0, 1000),
            &n_restarts);
+  v->Visit(Field("hyper_prior_sd", "log-normal hyper-prior: std of every log hyper-parameter "
+                                   "around its initial value (0 = maximum likelihood)")
+               .Min(0),
+           &hyper_prior_sd);
   v->Visit(Field("length_scale", "initial length scale / input column std")
                .Range(kLengthLower, kLengthUpper),
            &length_scale);
@@ -420,19 +444,20 @@ void GprRegressor::Fit(const Eigen::MatrixXd& X, const Eigen::VectorXd& y,
     if (options_.optimize) {
       const std::vector<Eigen::VectorXd> starts = StartPoints(options_, lower, upper, start);
       double best_lml = 0;
-      best = SearchHyperParameters(options_, Xs, ts, ws, lower, upper, {start}, &best_lml);
+      best = SearchHyperParameters(options_, Xs, ts, ws, lower, upper, {start}, start, &best_lml);
       const Eigen::Index screen = std::min<Eigen::Index>(
           Xs.rows(), std::max<Eigen::Index>(Xs.rows() / kScreenDivisor, kMinScreenRows));
       const Eigen::MatrixXd Xq = Xs.topRows(screen);
       const Eigen::VectorXd tq = ts.head(screen), wq = ws.head(screen);
       for (size_t r = 1; r < starts.size(); ++r) {
         const Eigen::VectorXd screened =
-            SearchHyperParameters(options_, Xq, tq, wq, lower, upper, {starts[r]});
-        const double lml = Evaluate(options_.kernel, Xs, ts, ws, screened.data(), nullptr).lml;
+            SearchHyperParameters(options_, Xq, tq, wq, lower, upper, {starts[r]}, start);
+        const double lml = Evaluate(options_.kernel, Xs, ts, ws, screened.data(), nullptr).lml +
+                           LogHyperPrior(options_, screened, start);
         if (!(lml > best_lml)) continue;
         double refined_lml = 0;
         const Eigen::VectorXd refined =
-            SearchHyperParameters(options_, Xs, ts, ws, lower, upper, {screened}, &refined_lml);
+            SearchHyperParameters(options_, Xs, ts, ws, lower, upper, {screened}, start, &refined_lml);
         if (refined_lml > best_lml) {
           best_lml = refined_lml;
           best = refined;
@@ -446,7 +471,7 @@ void GprRegressor::Fit(const Eigen::MatrixXd& X, const Eigen::VectorXd& y,
 
   const Eigen::VectorXd best =
       options_.optimize ? SearchHyperParameters(options_, Xk, t, wk, lower, upper,
-                                                StartPoints(options_, lower, upper, start))
+                                                StartPoints(options_, lower, upper, start), start)
                         : start;
   GpState state = Evaluate(options_.kernel, Xk, t, wk, best.data(), nullptr);
   X_ = Xk;

@@ -2,11 +2,15 @@
 
 #include <algorithm>
 #include <functional>
+#include <map>
+#include <sstream>
 
 #include "idcal/core/error.h"
 #include "idcal/regression/bayesian_ridge_regressor.h"
+#include "idcal/regression/ensemble_regressor.h"
 #include "idcal/regression/gbdt_regressor.h"
 #include "idcal/regression/gpr_regressor.h"
+#include "idcal/regression/kernel_ridge_regressor.h"
 #include "idcal/regression/mlp_regressor.h"
 #include "idcal/regression/pipeline.h"
 #include "idcal/regression/random_forest_regressor.h"
@@ -49,6 +53,62 @@ Entry MakeEntry(std::string name, std::string brief, bool standardize, bool scal
           }};
 }
 
+// The ensemble's own key, declared once.
+struct EnsembleOptions {
+  std::string members = "svr,gpr";
+
+  void DeclareFields(FieldVisitor* v) {
+    v->Visit(Field("members", "learners averaged, comma-separated (each with its own keys as "
+                              "<member>.<key>, e.g. svr.C)")
+                 .Check(
+                     [](const std::string& text) -> std::string {
+                       if (text.empty()) return "needs at least one member";
+                       return "";
+                     },
+                     "comma-separated learner names"),
+             &members);
+  }
+};
+
+std::unique_ptr<Regressor> MakeEnsemble(const ParamMap& params) {
+  EnsembleOptions options;
+  ParamMap own;
+  std::map<std::string, ParamMap> member_params;
+  for (const auto& item : params.values()) {
+    const size_t dot = item.first.find('.');
+    if (dot == std::string::npos) {
+      own.Set(item.first, item.second);
+    } else {
+      member_params[item.first.substr(0, dot)].Set(item.first.substr(dot + 1), item.second);
+    }
+  }
+  ReadParams("learner 'ensemble'", own, FieldsOf(&options));
+  std::vector<std::string> names;
+  std::stringstream list(options.members);
+  for (std::string name; std::getline(list, name, ',');) {
+    name.erase(0, name.find_first_not_of(' '));
+    name.erase(name.find_last_not_of(' ') + 1);
+    if (name == "ensemble") throw InputError("learner 'ensemble': a member cannot be an ensemble");
+    if (name.empty()) throw InputError("learner 'ensemble': members has an empty name");
+    if (std::find(names.begin(), names.end(), name) != names.end()) {
+      throw InputError("learner 'ensemble': member '" + name + "' is listed twice");
+    }
+    names.push_back(name);
+  }
+  for (const auto& entry : member_params) {
+    if (std::find(names.begin(), names.end(), entry.first) == names.end()) {
+      throw InputError("learner 'ensemble': parameters for '" + entry.first +
+                       "', which is not a member (members: " + options.members + ")");
+    }
+  }
+  std::vector<std::unique_ptr<Regressor>> members;
+  for (const std::string& name : names) {
+    const auto it = member_params.find(name);
+    members.push_back(CreateRegressor(name, it == member_params.end() ? ParamMap() : it->second));
+  }
+  return NewEnsembleRegressor(std::move(members));
+}
+
 const std::vector<Entry>& Table() {
   static const std::vector<Entry> table = {
       MakeEntry<GbdtOptions>("gbdt", "gradient-boosted regression trees (scikit-learn's GBDT)",
@@ -67,6 +127,19 @@ const std::vector<Entry>& Table() {
                             true, NewMlpRegressor),
       MakeEntry<GprOptions>("gpr", "Gaussian-process regression (ARD RBF / Matern 5/2)", true,
                             false, NewGprRegressor),
+      MakeEntry<KernelRidgeOptions>("kernel_ridge", "kernel ridge regression (scikit-learn's "
+                                    "KernelRidge)", true, true, NewKernelRidgeRegressor),
+      {"ensemble", "mean of several learners (members: \"svr,gpr\")", ScalingStep{false, false},
+       MakeEnsemble,
+       [] {
+         EnsembleOptions defaults;
+         std::vector<DescribedField> fields = DescribeFields(FieldsOf(&defaults));
+         DescribedField member;
+         member.path = "<member>.<key>";
+         member.spec = Field("<member>.<key>", "a key of one member, e.g. svr.C: 3");
+         fields.push_back(member);
+         return fields;
+       }},
   };
   return table;
 }

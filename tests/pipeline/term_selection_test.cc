@@ -91,6 +91,16 @@ TEST(TermSelection, ChoosesThePriorWeightByTheSameCv) {
   EXPECT_GT(result.log[1].cv_mean_mm, 2 * result.log[0].cv_mean_mm);
 }
 
+TEST(TermSelection, SkipsCandidatesOverlappingTheChosenTerms) {
+  GeometryOptions options = Selecting();
+  // Both compliance candidates share joints 2 and 3: once one is chosen the other is not tried.
+  options.selection.candidates = {Term("compliance", {2, 3, 4, 5, 6}), Term("compliance", {2, 3})};
+  const TermSelectionResult result =
+      SelectTerms(options, Ur10eGeometry(), MeasurementLayout(), Poses(true, 80, 60), 2);
+  ASSERT_EQ(result.terms.size(), 1u);
+  EXPECT_EQ(result.log.size(), 3u);  // start, two candidates, then nothing left to try
+}
+
 TEST(TermSelection, TooFewPosesForTheFoldsIsAnInputError) {
   EXPECT_THROW(SelectTerms(Selecting(), Ur10eGeometry(), MeasurementLayout(), Poses(true, 4, 1), 1),
                InputError);

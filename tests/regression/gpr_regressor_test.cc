@@ -209,7 +209,8 @@ TEST(GprOptionsTest, FromParams) {
   EXPECT_TRUE(defaults.normalize_y);
   EXPECT_EQ(defaults.n_restarts, 2);
   EXPECT_FALSE(defaults.include_noise);
-  EXPECT_EQ(specs.size(), 15u);
+  EXPECT_EQ(specs.size(), 16u);
+  EXPECT_EQ(defaults.hyper_prior_sd, 0.0);  // maximum likelihood unless asked
   EXPECT_EQ(defaults.approximation, GprApproximation::kAuto);
 
   const GprOptions set = GprOptions::FromParams({{"kernel", std::string("matern52")},

@@ -40,6 +40,9 @@ Expectation For(const std::string& name) {
   // non-convex net amplify last-bit differences of the standardiser: not exact.
   if (name == "mlp") return {0.05, 0.95, 0.8, false, {}};
   if (name == "gpr") return {1e-3, 0.99, 0.9, false, {}};
+  if (name == "kernel_ridge") return {1e-9, 0.9, 0.8, true, {}};
+  // The mean of SVR (its tube) and GPR.
+  if (name == "ensemble") return {0.1, 0.95, 0.8, false, {}};
   if (name == "gpr_sparse") {
     return {1e-3, 0.99, 0.9, false,
             {{"approximation", std::string("sparse")}, {"hyper_rows", 40LL},

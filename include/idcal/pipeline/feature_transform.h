@@ -36,8 +36,10 @@ class FeatureTransform {
 // The prefix of the features that are an extra column of the poses: "extra:temperature".
 constexpr char kExtraFeaturePrefix[] = "extra:";
 
-// "q" (the joint angles, rad): the paper's input; "extra:<column>" (for the documentation): an
-// extra numeric column the poses carry (e.g. extra:temperature, read through a data dialect).
+// "q" (the joint angles, rad): the paper's input; "gravity_torques" (N m per joint, from the
+// robot's masses at the commanded q); "joint_sum_trig" (sin, cos of each q_i and of q2 + .. + qk);
+// "temperature" (= extra:temperature); "extra:<column>" (for the documentation): an extra numeric column the poses carry (e.g.
+// extra:temperature, read through a data dialect).
 std::vector<std::string> FeatureTransformNames();
 // "" when `name` is a feature (q, or extra: with a column name), else what is wrong.
 std::string CheckFeatureName(const std::string& name);

@@ -2,8 +2,9 @@
 // forward selection by K-fold cross-validation on one training part only.
 //
 //   current = calibration.terms; score = CV(current)
-//   repeat: for every candidate not in current, CV(current + candidate); take the best; keep it
-//           when it lowers the CV error by more than min_gain (relative), else stop
+//   repeat: for every candidate not in current (and not overlapping it: the same kind on a
+//           common joint), CV(current + candidate); take the best; keep it when it lowers the
+//           CV error by more than min_gain (relative), else stop
 // where CV(terms) is taken at the best of prior_weights when that list is given (each term list
 // with its own prior weight: a flexible term may only pay with a ridge), else at
 // calibration.prior.weight.

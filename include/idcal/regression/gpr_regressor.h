@@ -16,7 +16,9 @@
 // where c_j = weighted population std of input column j (1 for a constant column), so the bounds
 // are [1e-2, 1e3] on standardised inputs, and v = weighted mean of t^2 (1 when normalize_y, or
 // when t is all zero). The first start is the options' initial values; n_restarts more are drawn
-// uniformly in the log-bounds with Rng(seed); the highest LML wins.
+// uniformly in the log-bounds with Rng(seed); the highest LML wins. With hyper_prior_sd > 0 the
+// objective is the log posterior LML - sum_i (theta_i - theta0_i)^2 / (2 sd^2), theta0 = the
+// log initial values (MAP); log_marginal_likelihood() still reports the LML alone.
 // Prediction at x* (k* = k(X, x*)):  mean = mu + s_y k*^T a,
 //   variance = s_y^2 (s2 - k*^T Ky^-1 k*)   (+ s_y^2 sn2 when include_noise).
 //
@@ -83,6 +85,10 @@ struct GprOptions {
   bool optimize = true;
   // Extra optimiser starts after the first (0 = only the initial values).
   int n_restarts = 2;
+  // Hyper-prior (MAP): each log hyper-parameter ~ N(log of its initial value, sd^2); 0 = plain
+  // maximum likelihood. Keeps few, small residuals from the noise-only optimum (s2 -> 0, or
+  // length scales at their upper bound: a constant predictor).
+  double hyper_prior_sd = 0.0;
   // Initial length scale of every input, in units of that column's std c_j, in [1e-2, 1e3].
   double length_scale = 1.0;
   // Initial signal variance s2, in units of v, in [1e-5, 1e5].

@@ -17,7 +17,8 @@
 
 namespace idcal {
 
-// "gbdt", "xgboost", "random_forest", "bayesian_ridge", "sgd", "svr", "mlp", "gpr".
+// "gbdt", "xgboost", "random_forest", "bayesian_ridge", "sgd", "svr", "mlp", "gpr",
+// "kernel_ridge", "ensemble".
 std::vector<std::string> RegressorNames();
 
 // One-line description of a learner (for --help and the config docs).
