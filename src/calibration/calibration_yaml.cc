@@ -34,7 +34,8 @@ std::string Quoted(const std::string& text) {
 std::string CalibrationYaml(const KinematicModel& model, const CalibrationSummary& summary,
                             const CalibratorOptions& options, const Registration* registration) {
   std::ostringstream out;
-  out << "# idcal geometric calibration; parameter units: mm, rad, or 1 (dimensionless)\n";
+  out << "# idcal geometric calibration; parameter units: mm, rad, 1 (dimensionless), rad/(N m) "
+         "(compliances), kg\n";
   out << "format: idcal-calibration\n";
   out << "version: " << kCalibrationFormatVersion << "\n";
   out << "model: " << model.Name() << "\n";

@@ -9,7 +9,11 @@
 
 #include <Eigen/Geometry>
 
+#include "frames.h"
+
 namespace idcal {
+using internal::DhLink;
+using internal::PoseFromVector;
 namespace {
 
 // |z_i-1 x z_i| below which two consecutive axes count as parallel.
@@ -48,26 +52,6 @@ Eigen::Isometry3d MakeFrame(const Eigen::Vector3d& origin, const Eigen::Vector3d
 double WrapAngle(double angle) {
   if (angle <= -M_PI + 1e-12) angle += 2.0 * M_PI;
   return angle;
-}
-
-// Rz(theta) Tz(d) Tx(a) Rx(alpha).
-Eigen::Isometry3d DhLink(double theta, double d, double a, double alpha) {
-  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-  t.rotate(Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitZ()));
-  t.translate(Eigen::Vector3d(a, 0.0, d));  // Tz and Tx commute
-  t.rotate(Eigen::AngleAxisd(alpha, Eigen::Vector3d::UnitX()));
-  return t;
-}
-
-// (tx, ty, tz, rx, ry, rz) -> Trans(tx, ty, tz) Rz(rz) Ry(ry) Rx(rx).
-Eigen::Isometry3d PoseFromVector(const std::vector<double>& v) {
-  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-  t.translation() = Eigen::Vector3d(v[0], v[1], v[2]);
-  t.linear() = (Eigen::AngleAxisd(v[5], Eigen::Vector3d::UnitZ()) *
-                Eigen::AngleAxisd(v[4], Eigen::Vector3d::UnitY()) *
-                Eigen::AngleAxisd(v[3], Eigen::Vector3d::UnitX()))
-                   .toRotationMatrix();
-  return t;
 }
 
 // The inverse of PoseFromVector. With R = Rz(rz) Ry(ry) Rx(rx): rz = atan2(R10, R00), and

@@ -10,6 +10,7 @@
 #include <Eigen/Geometry>
 
 #include "idcal/core/error.h"
+#include "frames.h"
 
 namespace idcal {
 
@@ -28,17 +29,6 @@ std::string JoinInts(const std::vector<int>& values) {
   return out;
 }
 
-// Trans(t) Rz Ry Rx of a six-vector tx, ty, tz, rx, ry, rz.
-Eigen::Isometry3d PoseOf(const std::vector<double>& p) {
-  Eigen::Isometry3d x = Eigen::Isometry3d::Identity();
-  x.translation() = Eigen::Vector3d(p[0], p[1], p[2]);
-  x.linear() = (Eigen::AngleAxisd(p[5], Eigen::Vector3d::UnitZ()) *
-                Eigen::AngleAxisd(p[4], Eigen::Vector3d::UnitY()) *
-                Eigen::AngleAxisd(p[3], Eigen::Vector3d::UnitX()))
-                   .toRotationMatrix();
-  return x;
-}
-
 // The nominal chain at q: axis and origin of every joint, every link's centre of mass and the
 // flange frame, in the base frame [mm].
 struct GravityFrames {
@@ -49,18 +39,14 @@ struct GravityFrames {
 GravityFrames FramesAt(const RobotGeometry& robot, const double* q) {
   const int n = robot.NumJoints();
   GravityFrames out;
-  Eigen::Isometry3d x = PoseOf(robot.base);
+  Eigen::Isometry3d x = internal::PoseFromVector(robot.base);
   for (int i = 0; i < n; ++i) {
     out.axis.push_back(x.linear().col(2));
     out.origin.push_back(x.translation());
-    Eigen::Isometry3d link = Eigen::Isometry3d::Identity();
-    link.rotate(Eigen::AngleAxisd(q[i] + robot.theta_offset[i], Eigen::Vector3d::UnitZ()));
-    link.translate(Eigen::Vector3d(robot.a[i], 0, robot.d[i]));
-    link.rotate(Eigen::AngleAxisd(robot.alpha[i], Eigen::Vector3d::UnitX()));
-    x = x * link;
+    x = x * internal::DhLink(q[i] + robot.theta_offset[i], robot.d[i], robot.a[i], robot.alpha[i]);
     out.com.push_back(robot.links.empty() ? x.translation() : x * robot.links[i].com);
   }
-  out.flange = x * PoseOf(robot.flange);
+  out.flange = x * internal::PoseFromVector(robot.flange);
   return out;
 }
 

@@ -90,5 +90,42 @@ TEST_F(ModelCommands, ExportFormats) {
   EXPECT_EQ(Run({"export", "--model", (dir_ / "missing").string(), "--format", "urdf"}), 2);
 }
 
+// A model with error terms: compensate works through the terms, calibration.yaml lists them with
+// their units, and export refuses to drop them silently.
+TEST_F(ModelCommands, ErrorTermsGoThroughCompensateAndExportSaysWhatItCannotCarry) {
+  std::ofstream(dir_ / "terms.yaml")
+      << "data: {train: " << IDCAL_SOURCE_DIR << "/data/ur10/ur10_laser_tracker.csv}\n"
+      << "calibration: {model: mdh, terms: [{kind: compliance, joints: [2, 3]}]}\n"
+      << "diffusion: {enabled: false}\nlearners: [{name: bayesian_ridge}]\n";
+  const std::string model = (dir_ / "terms_model").string();
+  ASSERT_EQ(Run({"fit", (dir_ / "terms.yaml").string(), "--out", model}), 0) << err_.str();
+  const std::string calibration = Slurp(fs::path(model) / "calibration.yaml");
+  EXPECT_NE(calibration.find("name: k2, unit: \"rad/(N m)\""), std::string::npos) << calibration;
+  std::ofstream(dir_ / "q.csv") << "id,q1,q2,q3,q4,q5,q6\n"
+                                << "7,-0.8627,-1.5000,1.2755,-1.4504,-0.1579,-0.8903\n";
+  ASSERT_EQ(Run({"predict", "--model", model, "--joints", (dir_ / "q.csv").string(), "--out",
+                 (dir_ / "p.csv").string()}),
+            0)
+      << err_.str();
+  const std::string p = Slurp(dir_ / "p.csv");
+  std::stringstream row(p.substr(p.find("\n7,") + 1));
+  std::string cell;
+  std::vector<std::string> cells;
+  while (std::getline(row, cell, ',')) cells.push_back(cell);
+  std::ofstream(dir_ / "t.csv") << "id,x,y,z\n7," << cells[7] << "," << cells[8] << "," << cells[9] << "\n";
+  ASSERT_EQ(Run({"compensate", "--model", model, "--targets", (dir_ / "t.csv").string(),
+                 "--seed-joints", (dir_ / "q.csv").string(), "--out", (dir_ / "c.csv").string()}),
+            0)
+      << err_.str();
+  EXPECT_NE(Slurp(dir_ / "c.csv").find(",ok,"), std::string::npos);
+  EXPECT_EQ(Run({"export", "--model", model, "--format", "dh-table"}), 2);
+  EXPECT_NE(err_.str().find("cannot carry the model's error terms (compliance(2,3))"),
+            std::string::npos)
+      << err_.str();
+  ASSERT_EQ(Run({"export", "--model", model, "--format", "dh-table", "--geometric-only"}), 0)
+      << err_.str();
+  EXPECT_NE(out_.str().find("# mdh parameters of"), std::string::npos) << out_.str();
+}
+
 }  // namespace
 }  // namespace idcal

@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include "idcal/kinematics/error_terms.h"
+
 #include "idcal/core/error.h"
 #include "idcal/core/run_directory.h"
 #include "idcal/data/csv_reader.h"
@@ -108,6 +110,29 @@ TEST_F(BundleTest, TheBundleIsTheEvaluatedPipeline) {
         ParamMap{{"learner.max_depth", 3LL}}, ParamMap{{"calibration.model", std::string("mcpc")}}}) {
     EXPECT_NE(evaluated(config.With(mutation)), expected) << mutation.values().begin()->first;
   }
+}
+
+// A pipeline that selects its error terms records the choice: the bundle stores the chosen terms
+// and prior weight instead of the selection, and re-creates exactly the evaluated predictions.
+TEST_F(BundleTest, ABundleWithSelectedTermsStoresTheChoice) {
+  const PipelineConfig config = Pipeline(
+      "{name: svr}",
+      "diffusion: {enabled: false}\n"
+      "calibration: {model: mcpc, selection: {candidates: [{kind: gravity_shape, joints: [2, 3, 4]}, "
+      "{kind: compliance, joints: [2, 3, 4, 5, 6]}], prior_weights: [0, 0.001]}}\n");
+  const CompensationModel bundle = CompensationModel::Fit(config, train_);
+  EXPECT_FALSE(bundle.config().calibration.selection.enabled());
+  ASSERT_FALSE(bundle.config().calibration.terms.empty());
+  EXPECT_FALSE(ErrorTermsOf(bundle.kinematic_model()).empty());
+  const CompensationModel loaded = CompensationModel::Load(SaveModel(bundle));
+  EXPECT_EQ(ToJsonText(loaded.config().ToTree()), ToJsonText(bundle.config().ToTree()));
+  const PoseDataset all = PoseDataset::Concatenate(train_, test_);
+  ProtocolOptions options;
+  options.num_threads = 1;
+  const std::vector<TrainTestSplit> holdout = {HoldoutSplit(train_.NumPoses(), test_.NumPoses())};
+  const Eigen::MatrixXd expected = RunProtocol(all, holdout, config, options).splits[0].prediction.compensated;
+  EXPECT_EQ(bundle.PredictCompensated(test_.q), expected);
+  EXPECT_EQ(loaded.PredictCompensated(test_.q), expected);
 }
 
 TEST_F(BundleTest, CorruptedOrForeignBundlesAreClearErrors) {
