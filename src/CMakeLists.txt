@@ -60,6 +60,7 @@ target_link_libraries(idcal_urdf PUBLIC idcal::kinematics PRIVATE urdfdom::urdfd
 add_library(idcal_calibration
   calibration/measurements.cc
   calibration/registration.cc
+  calibration/pose_selection.cc
   calibration/identifiability.cc
   calibration/calibrator.cc
   calibration/calibration_yaml.cc
