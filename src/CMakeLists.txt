@@ -183,6 +183,7 @@ add_library(idcal_cli
   cli/model_commands.cc
   cli/robot_command.cc
   cli/import_command.cc
+  cli/select_poses_command.cc
 )
 add_library(idcal::cli ALIAS idcal_cli)
 target_link_libraries(idcal_cli PUBLIC idcal::calibration idcal::experiment PRIVATE idcal_warnings)

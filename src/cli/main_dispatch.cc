@@ -29,6 +29,7 @@ const char kUsage[] =
     "  export      calibrated kinematics as UR YAML, URDF or a DH table\n"
     "  import      convert a pose table in another layout (a data dialect) to idcal's pose CSV\n"
     "  robot       list the robot presets, or print a robot description (preset, YAML, URDF)\n"
+    "  select-poses  which poses to measure: observability-optimal choice from candidates\n"
     "\n"
     "Run 'idcal <command> --help' for the flags of a command; 'idcal --version' for the version.\n"
     "Exit status: 0 success, 2 bad input (flags, configs, data), 1 internal failure.\n";
@@ -67,6 +68,7 @@ int Main(const std::vector<std::string>& args, std::ostream& out, std::ostream& 
     if (command == "export") return RunExport(rest, out);
     if (command == "import") return RunImport(rest, out);
     if (command == "robot") return RunRobot(rest, out);
+    if (command == "select-poses") return RunSelectPoses(rest, out);
     err << "idcal: unknown command '" << command << "'\n\n" << kUsage;
     return kExitBadInput;
   } catch (const InputError& e) {

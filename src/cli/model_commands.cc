@@ -19,32 +19,11 @@
 #include "idcal/kinematics/error_terms.h"
 #include "idcal/kinematics/kinematics_export.h"
 #include "idcal/pipeline/term_selection.h"
+#include "output_files.h"
 
 namespace idcal {
 namespace cli {
 namespace {
-
-std::vector<std::string> JointColumns(int n) {
-  std::vector<std::string> names;
-  for (int j = 1; j <= n; ++j) names.push_back("q" + std::to_string(j));
-  return names;
-}
-
-void WriteTextFile(const std::string& path, const std::string& content) {
-  const std::string part = path + ".part";
-  {
-    std::ofstream out(part);
-    out << content;
-    if (!out) throw std::runtime_error("cannot write " + part);
-  }
-  if (std::rename(part.c_str(), path.c_str()) != 0) throw std::runtime_error("cannot write " + path);
-}
-
-// Refuses to replace an existing output file unless forced.
-void CheckOutputFile(const std::string& path, bool force) {
-  std::ifstream existing(path);
-  if (existing && !force) throw InputError(path + ": output file exists (use --force to replace it)");
-}
 
 PoseFrame FrameFlag(const FlagSet& flags) {
   PoseFrame frame = PoseFrame::kBase;

@@ -35,6 +35,8 @@ int RunExport(const std::vector<std::string>& args, std::ostream& out);
 int RunImport(const std::vector<std::string>& args, std::ostream& out);
 // `idcal robot [--show NAME|FILE]`: presets, or a robot description as idcal reads it.
 int RunRobot(const std::vector<std::string>& args, std::ostream& out);
+// idcal select-poses: which poses to measure.
+int RunSelectPoses(const std::vector<std::string>& args, std::ostream& out);
 // `idcal config [--describe | --markdown | --check FILE]`.
 int RunConfig(const std::vector<std::string>& args, std::ostream& out);
 
