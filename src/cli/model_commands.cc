@@ -25,6 +25,39 @@ namespace idcal {
 namespace cli {
 namespace {
 
+std::string F(double v) {
+  char b[40];
+  std::snprintf(b, sizeof(b), "%.10g", v);
+  return b;
+}
+
+void AddExtrapolationFlags(FlagSet* flags) {
+  const ExtrapolationOptions defaults;
+  flags->Add({"joint-margin", "RAD", "flag joint vectors beyond the training poses' range of a "
+                                     "joint by more than this", F(defaults.joint_margin)})
+      .Add({"max-std", "MM", "flag predictions whose residual std-dev (learners with a variance) "
+                             "exceeds this", F(defaults.max_stddev_mm)});
+}
+
+ExtrapolationOptions ExtrapolationFlags(const FlagSet& flags) {
+  ExtrapolationOptions options;
+  options.joint_margin = flags.GetDouble("joint-margin");
+  options.max_stddev_mm = flags.GetDouble("max-std");
+  if (!(options.joint_margin >= 0)) throw InputError("--joint-margin must be >= 0");
+  if (!(options.max_stddev_mm > 0)) throw InputError("--max-std must be > 0");
+  return options;
+}
+
+// A CSV cell: quoted when not empty (the reasons hold ';' and spaces, never '"').
+std::string CsvText(const std::string& text) { return text.empty() ? "" : "\"" + text + "\""; }
+
+void ReportExtrapolation(int flagged, int total, const char* what) {
+  if (flagged > 0) {
+    std::cerr << "warning: " << flagged << " of " << total << " " << what
+              << " extrapolate beyond the training poses (see the extrapolation column)\n";
+  }
+}
+
 PoseFrame FrameFlag(const FlagSet& flags) {
   PoseFrame frame = PoseFrame::kBase;
   if (!NameToEnum(PoseFrameNames(), flags.Get("frame"), &frame)) {
@@ -33,11 +66,6 @@ PoseFrame FrameFlag(const FlagSet& flags) {
   return frame;
 }
 
-std::string F(double v) {
-  char b[40];
-  std::snprintf(b, sizeof(b), "%.10g", v);
-  return b;
-}
 
 }  // namespace
 
@@ -93,21 +121,27 @@ int RunPredict(const std::vector<std::string>& args, std::ostream& out) {
                                         "tracker frame of a bundle fitted on tracker data)", "base"})
       .Add({"out", "FILE", "output CSV", "", true})
       .Add({"force", "", "replace FILE", ""});
+  AddExtrapolationFlags(&flags);
   flags.Parse(args);
   if (flags.HelpRequested()) {
     out << flags.Help();
     return kExitOk;
   }
   const CompensationModel model = CompensationModel::Load(flags.Get("model"));
+  const ExtrapolationOptions extrapolation = ExtrapolationFlags(flags);
   const PoseFrame frame = FrameFlag(flags);
   model.BaseToFrame(Eigen::Vector3d::Zero(), frame);  // the frame exists
   const NumericColumns joints = ReadNumericColumns(flags.Get("joints"), JointColumns(model.NumJoints()));
   CheckOutputFile(flags.Get("out"), flags.GetSwitch("force"));
   std::ostringstream csv;
   csv << "id,calibrated_x,calibrated_y,calibrated_z,residual_x,residual_y,residual_z,"
-         "predicted_x,predicted_y,predicted_z,residual_std_x,residual_std_y,residual_std_z\n";
+         "predicted_x,predicted_y,predicted_z,residual_std_x,residual_std_y,residual_std_z,"
+         "extrapolation\n";
+  int flagged = 0;
   for (Eigen::Index i = 0; i < joints.values.rows(); ++i) {
     CompensationPrediction p = model.Predict(joints.values.row(i).transpose());
+    const std::string outside = model.Extrapolation(joints.values.row(i).transpose(), extrapolation, &p);
+    if (!outside.empty()) ++flagged;
     // Points move with the frame; the residual is a difference of two of them (rotates only).
     p.calibrated = model.BaseToFrame(p.calibrated, frame);
     p.compensated = model.BaseToFrame(p.compensated, frame);
@@ -117,10 +151,12 @@ int RunPredict(const std::vector<std::string>& args, std::ostream& out) {
       for (int c = 0; c < 3; ++c) csv << "," << F((*v)(c));
     }
     for (int c = 0; c < 3; ++c) csv << "," << (p.has_stddev ? F(p.residual_stddev(c)) : "");
-    csv << "\n";
+    csv << "," << CsvText(outside) << "\n";
   }
   WriteTextFile(flags.Get("out"), csv.str());
-  out << "predicted " << joints.values.rows() << " poses; wrote " << flags.Get("out") << "\n";
+  ReportExtrapolation(flagged, static_cast<int>(joints.values.rows()), "poses");
+  out << "predicted " << joints.values.rows() << " poses (" << flagged
+      << " extrapolating); wrote " << flags.Get("out") << "\n";
   return kExitOk;
 }
 
@@ -139,12 +175,14 @@ int RunCompensate(const std::vector<std::string>& args, std::ostream& out) {
                                         "is always in the base frame)", "base"})
       .Add({"out", "FILE", "output CSV", "", true})
       .Add({"force", "", "replace FILE", ""});
+  AddExtrapolationFlags(&flags);
   flags.Parse(args);
   if (flags.HelpRequested()) {
     out << flags.Help();
     return kExitOk;
   }
   const CompensationModel model = CompensationModel::Load(flags.Get("model"));
+  const ExtrapolationOptions extrapolation = ExtrapolationFlags(flags);
   const NumericColumns targets = ReadNumericColumns(flags.Get("targets"), {"x", "y", "z"});
   NumericColumns seeds;
   if (flags.Has("seed-joints")) {
@@ -163,8 +201,8 @@ int RunCompensate(const std::vector<std::string>& args, std::ostream& out) {
   csv << "id";
   for (const std::string& q : JointColumns(model.NumJoints())) csv << "," << q;
   csv << ",predicted_x,predicted_y,predicted_z,error_mm,iterations,status,"
-         "nominal_target_x,nominal_target_y,nominal_target_z\n";
-  int failed = 0;
+         "nominal_target_x,nominal_target_y,nominal_target_z,extrapolation\n";
+  int failed = 0, flagged = 0;
   const auto start = std::chrono::steady_clock::now();
   for (Eigen::Index i = 0; i < targets.values.rows(); ++i) {
     const Eigen::Vector3d target = model.FrameToBase(targets.values.row(i).transpose(), frame);
@@ -172,16 +210,22 @@ int RunCompensate(const std::vector<std::string>& args, std::ostream& out) {
                                                           : model.SeedFor(target);
     const CompensationResult r = model.Compensate(target, seed, options);
     if (r.status != "ok") ++failed;
+    const CompensationPrediction at = model.Predict(r.q);
+    const std::string outside = model.Extrapolation(r.q, extrapolation, &at);
+    if (!outside.empty()) ++flagged;
     csv << targets.ids[i];
     for (int j = 0; j < r.q.size(); ++j) csv << "," << F(r.q(j));
     const Eigen::Vector3d predicted = model.BaseToFrame(r.predicted, frame);
     csv << "," << F(predicted(0)) << "," << F(predicted(1)) << "," << F(predicted(2)) << ","
         << F(r.error_mm) << "," << r.iterations << "," << r.status << "," << F(r.nominal_target(0))
-        << "," << F(r.nominal_target(1)) << "," << F(r.nominal_target(2)) << "\n";
+        << "," << F(r.nominal_target(1)) << "," << F(r.nominal_target(2)) << ","
+        << CsvText(outside) << "\n";
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   WriteTextFile(flags.Get("out"), csv.str());
-  out << "compensated " << targets.values.rows() << " targets (" << failed << " not reached) in "
+  ReportExtrapolation(flagged, static_cast<int>(targets.values.rows()), "joint commands");
+  out << "compensated " << targets.values.rows() << " targets (" << failed << " not reached, "
+      << flagged << " extrapolating) in "
       << seconds * 1e3 << " ms; wrote " << flags.Get("out") << "\n";
   return kExitOk;
 }

@@ -96,6 +96,29 @@ std::vector<int> Identity(int n) {
 
 }  // namespace
 
+std::vector<TrainTestSplit> ResampledTestSplits(int num_rows, int train_size, int test_size,
+                                                int repeats, uint64_t seed) {
+  if (train_size <= 0 || test_size <= 0 || train_size + test_size > num_rows) {
+    throw std::invalid_argument("ResampledTestSplits: train size " + std::to_string(train_size) +
+                                " + test size " + std::to_string(test_size) + " must be in (0, " +
+                                std::to_string(num_rows) + "]");
+  }
+  if (repeats < 1) throw std::invalid_argument("ResampledTestSplits: repeats must be at least 1");
+  Rng test_rng(seed ^ 0x9E3779B97F4A7C15ULL), rng(seed);
+  std::vector<TrainTestSplit> splits;
+  for (int r = 0; r < repeats; ++r) {
+    const std::vector<int> order = test_rng.Permutation(num_rows);
+    const std::vector<int> pick = rng.Permutation(num_rows - test_size);
+    TrainTestSplit split;
+    for (int i = 0; i < test_size; ++i) split.test.push_back(order[i]);
+    for (int i = 0; i < train_size; ++i) split.train.push_back(order[test_size + pick[i]]);
+    std::sort(split.test.begin(), split.test.end());
+    std::sort(split.train.begin(), split.train.end());
+    splits.push_back(std::move(split));
+  }
+  return splits;
+}
+
 std::vector<TrainTestSplit> KFoldSplits(int num_rows, int k, bool shuffle, uint64_t seed) {
   CheckFolds(num_rows, k);
   std::vector<TrainTestSplit> splits;

@@ -3,6 +3,7 @@
 
 #include <cctype>
 
+#include "idcal/calibration/pose_selection.h"
 #include "idcal/core/error.h"
 #include "idcal/regression/regressor_factory.h"
 
@@ -63,6 +64,17 @@ void LearningCurveOptions::DeclareFields(FieldVisitor* v) {
                                 "the same rows; split.repeats draws per point)")
                .Min(1),
            &train_sizes);
+  std::vector<std::string> rules = {"random"};
+  for (const std::string& name : NamesOf(PoseCriterionNames())) rules.push_back(name);
+  v->Visit(Field("selection", "how each size's training poses are chosen from the pool: random, "
+                              "or by a pose-selection criterion on their joint angles (one curve "
+                              "per rule)")
+               .Choices(rules)
+               .MinItems(1),
+           &selection);
+  v->Visit(Field("resample_test", "each repeat draws its own test set of split.test_size poses "
+                                  "(false: one test set for every repeat)"),
+           &resample_test);
 }
 
 void TransferConfig::DeclareFields(FieldVisitor* v) {

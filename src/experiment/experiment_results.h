@@ -60,6 +60,7 @@ struct AblationResult {
 // One point of a learning curve: every model and learner at one training-set size.
 struct LearningCurvePoint {
   int train_size = 0;
+  std::string selection = "random";  // the rule that chose the training poses
   std::vector<ModelResult> models;
   std::vector<VariantResult> variants;
 };

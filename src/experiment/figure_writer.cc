@@ -195,39 +195,57 @@ Figure CalibrationFigure(const ExperimentResults& results) {
   return fig;
 }
 
-// Mean test error against the number of training poses (log x), one line per model and learner.
+// Mean test error against the number of training poses (log x), one line per selection rule,
+// model and learner.
 Figure LearningCurveFigure(const ExperimentResults& results) {
   LinePlot plot;
   plot.log_x = true;
   const auto mean_of = [](const std::vector<double>& v) { return Summarize(v).mean; };
-  const LearningCurvePoint& first = results.learning_curve.front();
-  for (size_t m = 0; m < first.models.size(); ++m) {
-    LineSeries line;
-    line.label = first.models[m].model + " geometric";
+  const std::vector<std::string>& rules = results.config.learning_curve.selection;
+  const bool several = rules.size() > 1 || rules.front() != "random";
+  for (size_t r = 0; r < rules.size(); ++r) {
+    const std::string& rule = rules[r];
+    int colour = 0;  // one colour per pipeline, one dash type per rule
+    std::vector<const LearningCurvePoint*> points;
     for (const LearningCurvePoint& p : results.learning_curve) {
-      std::vector<double> values;
-      for (const ErrorStats& e : p.models[m].held_out) values.push_back(e.mean_mm);
-      line.x.push_back(p.train_size);
-      line.y.push_back(mean_of(values));
+      if (p.selection == rule) points.push_back(&p);
     }
-    plot.series.push_back(line);
-  }
-  for (size_t v = 0; v < first.variants.size(); ++v) {
-    LineSeries line;
-    line.label = results.Label(first.variants[v]) + " " + first.variants[v].variant;
-    for (const LearningCurvePoint& p : results.learning_curve) {
-      std::vector<double> values;
-      for (const SplitOutcome& s : p.variants[v].result.splits) {
-        values.push_back(s.compensated.mean_mm);
+    if (points.empty()) continue;
+    const std::string prefix = several ? rule + ": " : "";
+    for (size_t m = 0; m < points.front()->models.size(); ++m) {
+      LineSeries line;
+      line.label = prefix + points.front()->models[m].model + " geometric";
+      line.colour = colour++;
+      line.dash = several ? static_cast<int>(r) + 1 : 0;
+      for (const LearningCurvePoint* p : points) {
+        std::vector<double> values;
+        for (const ErrorStats& e : p->models[m].held_out) values.push_back(e.mean_mm);
+        line.x.push_back(p->train_size);
+        line.y.push_back(mean_of(values));
       }
-      line.x.push_back(p.train_size);
-      line.y.push_back(mean_of(values));
+      plot.series.push_back(line);
     }
-    plot.series.push_back(line);
+    for (size_t v = 0; v < points.front()->variants.size(); ++v) {
+      LineSeries line;
+      line.label = prefix + results.Label(points.front()->variants[v]) + " " +
+                   points.front()->variants[v].variant;
+      line.colour = colour++;
+      line.dash = several ? static_cast<int>(r) + 1 : 0;
+      for (const LearningCurvePoint* p : points) {
+        std::vector<double> values;
+        for (const SplitOutcome& s : p->variants[v].result.splits) {
+          values.push_back(s.compensated.mean_mm);
+        }
+        line.x.push_back(p->train_size);
+        line.y.push_back(mean_of(values));
+      }
+      plot.series.push_back(line);
+    }
   }
   Figure fig;
   fig.name = "learning_curve";
-  fig.title = "Mean position error on the fixed test set of " +
+  fig.title = std::string("Mean position error on ") +
+              (results.config.learning_curve.resample_test ? "test sets of " : "the fixed test set of ") +
               std::to_string(results.config.split.test_size) + " poses";
   fig.x_label = "training poses";
   fig.y_label = "mean |error| [mm]";

@@ -205,6 +205,7 @@ JsonValue MetricsJson(const ExperimentResults& results) {
     for (const LearningCurvePoint& point : results.learning_curve) {
       JsonValue entry = JsonValue::Object();
       entry.Set("train_size", point.train_size);
+      entry.Set("selection", point.selection);
       if (!point.models.empty()) entry.Set("nominal", SplitStatsJson(point.models.front().nominal));
       JsonValue geometric = JsonValue::Object();
       for (const ModelResult& m : point.models) geometric.Set(m.model, SplitStatsJson(m.held_out));

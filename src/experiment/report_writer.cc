@@ -354,9 +354,14 @@ ResultTable LearningCurveTable(const ExperimentResults& results, bool max) {
   const std::string what = max ? "max" : "mean";
   ResultTable table(max ? "learning_curve_max" : "learning_curve",
                     "Learning curve on " + config.data.train + ": " + what +
-                        " position error on one fixed test set of " +
+                        " position error on " +
+                        (config.learning_curve.resample_test ? "a test set drawn per repeat of "
+                                                             : "one fixed test set of ") +
                         std::to_string(config.split.test_size) + " poses (mean ± std over " +
                         std::to_string(config.split.repeats) + " draws of the training poses)");
+  const bool rules = config.learning_curve.selection.size() > 1 ||
+                     config.learning_curve.selection.front() != "random";
+  if (rules) table.AddTextColumn("selection");
   table.AddNumberColumn("train poses");
   table.AddNumberColumn("nominal", "mm");
   const LearningCurvePoint& first = results.learning_curve.front();
@@ -369,7 +374,9 @@ ResultTable LearningCurveTable(const ExperimentResults& results, bool max) {
   const auto cell = [](const std::vector<double>& values) { return MeanStdCell(values); };
   const auto pick = [max](const ErrorStats& e) { return max ? e.max_mm : e.mean_mm; };
   for (const LearningCurvePoint& point : results.learning_curve) {
-    std::vector<TableCell> row = {TableCell::Number(point.train_size, 0)};
+    std::vector<TableCell> row;
+    if (rules) row.push_back(TableCell::Text(point.selection));
+    row.push_back(TableCell::Number(point.train_size, 0));
     std::vector<double> nominal;
     if (!point.models.empty()) {
       for (const ErrorStats& e : point.models.front().nominal) nominal.push_back(pick(e));

@@ -5,9 +5,11 @@
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <map>
 #include <optional>
 
 #include "experiment_results.h"
+#include "idcal/calibration/pose_selection.h"
 #include "idcal/core/error.h"
 #include "idcal/core/parallel.h"
 #include "idcal/core/run_directory.h"
@@ -276,6 +278,40 @@ void EvaluateAblation(const ExperimentConfig& config, const Inputs& in,
   }
 }
 
+// A learning curve's rule other than random: each split's training poses become the
+// split.train_size poses the criterion picks from its pool (every pose not tested on), by their
+// joint angles alone, for the first model at its nominal parameters.
+void ChooseTrainingPoses(const ExperimentConfig& config, const PoseDataset& data,
+                         const std::string& rule, std::vector<TrainTestSplit>* splits) {
+  PoseSelectionOptions options;
+  NameToEnum(PoseCriterionNames(), rule, &options.criterion);
+  GeometryOptions geometry = config.Pipeline(0, -1).calibration;
+  if (geometry.IsNominal()) geometry.model = "dh";
+  const std::unique_ptr<KinematicModel> model = geometry.CreateModel();
+  std::map<std::vector<int>, std::vector<int>> chosen_for_pool;  // deterministic: pools repeat
+  for (TrainTestSplit& split : *splits) {
+    std::vector<int> pool;
+    for (int i = 0, t = 0; i < data.NumPoses(); ++i) {
+      if (t < static_cast<int>(split.test.size()) && split.test[t] == i) {
+        ++t;
+      } else {
+        pool.push_back(i);
+      }
+    }
+    auto it = chosen_for_pool.find(pool);
+    if (it == chosen_for_pool.end()) {
+      options.count = static_cast<int>(split.train.size());
+      const PoseSelectionResult result = SelectPoses(
+          *model, model->NominalParameters(), data.q(pool, Eigen::all), Eigen::MatrixXd(), options);
+      std::vector<int> train;
+      for (int c : result.chosen) train.push_back(pool[c]);
+      std::sort(train.begin(), train.end());
+      it = chosen_for_pool.emplace(pool, train).first;
+    }
+    split.train = it->second;
+  }
+}
+
 }  // namespace
 
 RunReport RunExperiment(const RunOptions& options) {
@@ -289,18 +325,27 @@ RunReport RunExperiment(const RunOptions& options) {
   struct CurvePoint {
     ExperimentConfig config;
     Inputs inputs;
+    std::string selection;
   };
   std::vector<CurvePoint> curve;
-  for (int size : config.learning_curve.train_sizes) {
-    CurvePoint point{config, in};
-    point.config.split.train_size = size;
-    try {
-      point.inputs.splits = MakeSplits(point.config.split, in.data.NumPoses());
-    } catch (const InputError& e) {
-      config.Fail("learning_curve.train_sizes", e.message() + " (" + config.data.train + " has " +
-                                                    std::to_string(in.data.NumPoses()) + " poses)");
+  for (const std::string& rule : config.learning_curve.selection) {
+    for (int size : config.learning_curve.train_sizes) {
+      CurvePoint point{config, in, rule};
+      point.config.split.train_size = size;
+      try {
+        point.inputs.splits =
+            config.learning_curve.resample_test
+                ? ResampledTestSplits(in.data.NumPoses(), size, config.split.test_size,
+                                      config.split.repeats, config.seed)
+                : MakeSplits(point.config.split, in.data.NumPoses());
+      } catch (const std::exception& e) {
+        config.Fail("learning_curve.train_sizes", std::string(e.what()) + " (" + config.data.train +
+                                                      " has " + std::to_string(in.data.NumPoses()) +
+                                                      " poses)");
+      }
+      if (rule != "random") ChooseTrainingPoses(config, in.data, rule, &point.inputs.splits);
+      curve.push_back(std::move(point));
     }
-    curve.push_back(std::move(point));
   }
   // ID-DE draws diffusion.samples of 2 m g candidates: enough for the smallest training part?
   if (config.diffusion.enabled && config.diffusion.options.samples > 0) {
@@ -381,12 +426,13 @@ RunReport RunExperiment(const RunOptions& options) {
         const bool last = p + 1 == curve.size();
         if (options.progress != nullptr) {
           *options.progress << "learning curve: " << curve[p].config.split.train_size
-                            << " training poses (" << p + 1 << "/" << curve.size() << ")\n";
+                            << " training poses, " << curve[p].selection << " (" << p + 1 << "/"
+                            << curve.size() << ")\n";
         }
         ExperimentResults point;
         evaluate(curve[p].config, curve[p].inputs, last, &point);
         results.learning_curve.push_back(
-            {curve[p].config.split.train_size, point.models, point.variants});
+            {curve[p].config.split.train_size, curve[p].selection, point.models, point.variants});
         if (last) {
           results.models = point.models;
           results.variants = point.variants;

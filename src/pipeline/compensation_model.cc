@@ -386,6 +386,33 @@ CompensationModel CompensationModel::Load(const std::string& directory) {
   return m;
 }
 
+std::string CompensationModel::Extrapolation(const Eigen::VectorXd& q,
+                                             const ExtrapolationOptions& options,
+                                             const CompensationPrediction* prediction) const {
+  std::string out;
+  const auto add = [&](const std::string& what) { out += (out.empty() ? "" : "; ") + what; };
+  char buffer[160];
+  for (Eigen::Index j = 0; j < q.size() && j < training_.q.cols(); ++j) {
+    const double lo = training_.q.col(j).minCoeff(), hi = training_.q.col(j).maxCoeff();
+    if (q(j) > hi + options.joint_margin) {
+      std::snprintf(buffer, sizeof(buffer), "q%d %.4g > %.4g + %.4g", static_cast<int>(j + 1), q(j),
+                    hi, options.joint_margin);
+      add(buffer);
+    } else if (q(j) < lo - options.joint_margin) {
+      std::snprintf(buffer, sizeof(buffer), "q%d %.4g < %.4g - %.4g", static_cast<int>(j + 1), q(j),
+                    lo, options.joint_margin);
+      add(buffer);
+    }
+  }
+  if (prediction != nullptr && prediction->has_stddev &&
+      prediction->residual_stddev.maxCoeff() > options.max_stddev_mm) {
+    std::snprintf(buffer, sizeof(buffer), "residual std %.3g mm > %.3g",
+                  prediction->residual_stddev.maxCoeff(), options.max_stddev_mm);
+    add(buffer);
+  }
+  return out;
+}
+
 CompensationPrediction CompensationModel::Predict(const Eigen::VectorXd& q) const {
   const PoseDataset pose = JointPoses(q.transpose());
   const PipelinePrediction prediction = pipeline_->Predict(pose);

@@ -205,8 +205,10 @@ std::string LineScript(const Figure& fig, const LinePlot& lines) {
   for (std::size_t i = 0; i < lines.series.size(); ++i) {
     out += (i > 0 ? ", \\\n     '' " : GnuplotString(fig.name + ".csv") + " ") +
            "skip 1 using 2:($1 == " + Int(i) + " ? $3 : NaN) with " +
-           (lines.points ? "linespoints pt 7 ps 0.7" : "lines") + " lw 2 title " +
-           GnuplotString(lines.series[i].label);
+           (lines.points ? "linespoints pt 7 ps 0.7" : "lines") + " lw 2" +
+           (lines.series[i].colour >= 0 ? " lt " + Int(lines.series[i].colour + 1) : std::string()) +
+           (lines.series[i].dash > 0 ? " dt " + Int(lines.series[i].dash) : std::string()) +
+           " title " + GnuplotString(lines.series[i].label);
   }
   return out + "\n";
 }

@@ -90,6 +90,45 @@ TEST_F(ModelCommands, ExportFormats) {
   EXPECT_EQ(Run({"export", "--model", (dir_ / "missing").string(), "--format", "urdf"}), 2);
 }
 
+// Predictions outside the training poses' joint ranges, or (GPR) with a large predictive std-dev,
+// are flagged in a column and counted, never returned silently.
+TEST_F(ModelCommands, ExtrapolationIsFlagged) {
+  std::ofstream(dir_ / "q.csv") << "id,q1,q2,q3,q4,q5,q6\n"
+                                << "1,-0.8627,-1.5000,1.2755,-1.4504,-0.1579,-0.8903\n"
+                                << "2,-0.8627,-1.5000,1.2755,-1.4504,-0.1579,3.0\n";
+  ASSERT_EQ(Run({"predict", "--model", model_, "--joints", (dir_ / "q.csv").string(), "--out",
+                 (dir_ / "p.csv").string()}),
+            0)
+      << err_.str();
+  EXPECT_NE(out_.str().find("(1 extrapolating)"), std::string::npos) << out_.str();
+  const std::string p = Slurp(dir_ / "p.csv");
+  EXPECT_NE(p.find(",extrapolation\n"), std::string::npos);
+  const std::string first = p.substr(p.find("\n1,"), p.find("\n2,") - p.find("\n1,"));
+  const std::string second = p.substr(p.find("\n2,"));
+  EXPECT_EQ(first.back(), ',') << first;  // empty flag
+  EXPECT_NE(second.find("\"q6 3 > "), std::string::npos) << second;
+  // A wider margin accepts it.
+  ASSERT_EQ(Run({"predict", "--model", model_, "--joints", (dir_ / "q.csv").string(), "--out",
+                 (dir_ / "p2.csv").string(), "--joint-margin", "5"}),
+            0);
+  EXPECT_NE(out_.str().find("(0 extrapolating)"), std::string::npos) << out_.str();
+  // GPR: a predictive std-dev above --max-std is flagged too.
+  std::ofstream(dir_ / "gpr.yaml")
+      << "data: {train: " << IDCAL_SOURCE_DIR << "/data/ur10/ur10_laser_tracker.csv}\n"
+      << "calibration: {model: mdh}\ndiffusion: {enabled: false}\n"
+      << "learners: [{name: gpr, n_restarts: 0}]\n";
+  const std::string gpr = (dir_ / "gpr_model").string();
+  ASSERT_EQ(Run({"fit", (dir_ / "gpr.yaml").string(), "--out", gpr}), 0) << err_.str();
+  ASSERT_EQ(Run({"predict", "--model", gpr, "--joints", (dir_ / "q.csv").string(), "--out",
+                 (dir_ / "g.csv").string(), "--max-std", "1e-6"}),
+            0);
+  EXPECT_NE(out_.str().find("(2 extrapolating)"), std::string::npos) << out_.str();
+  EXPECT_NE(Slurp(dir_ / "g.csv").find("residual std"), std::string::npos);
+  EXPECT_EQ(Run({"predict", "--model", gpr, "--joints", (dir_ / "q.csv").string(), "--out",
+                 (dir_ / "g3.csv").string(), "--max-std", "0"}),
+            2);
+}
+
 // A model with error terms: compensate works through the terms, calibration.yaml lists them with
 // their units, and export refuses to drop them silently.
 TEST_F(ModelCommands, ErrorTermsGoThroughCompensateAndExportSaysWhatItCannotCarry) {

@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -99,6 +100,52 @@ TEST_F(RunnerTest, LearningCurveTestsEveryTrainingSizeOnOneFixedSet) {
   options.config_path = WriteConfig(
       "data: {train: " + std::string(IDCAL_SOURCE_DIR) + "/data/ur10/ur10_laser_tracker.csv}\n"
       "learners: []\nlearning_curve: {train_sizes: [25]}\n");
+  options.out_dir = (dir_ / "bad").string();
+  EXPECT_THROW(RunExperiment(options), InputError);
+  EXPECT_FALSE(fs::exists(dir_ / "bad"));
+}
+
+// Selection rules in a learning curve: one curve per rule, each repeat with its own test set, the
+// chosen training poses disjoint from it; D-optimal poses calibrate better than random ones at
+// 20 poses (results/ur10_pose_selection, 20 repeats: 0.783 against 0.933 mm).
+TEST_F(RunnerTest, LearningCurveSelectionRulesChooseFromThePool) {
+  RunOptions options;
+  options.config_path = WriteConfig(
+      "experiment: rules\nseed: 2\nthreads: 2\n"
+      "data: {train: " + std::string(IDCAL_SOURCE_DIR) + "/data/ur10/ur10_laser_tracker.csv}\n"
+      "split: {kind: repeated_random, test_size: 15, repeats: 6}\n"
+      "calibration: {model: mcpc}\nlearners: []\n"
+      "learning_curve: {train_sizes: [20, 45], selection: [random, d, maximin], resample_test: true}\n"
+      "outputs: {figures: false}\n");
+  options.out_dir = (dir_ / "run").string();
+  const RunReport report = RunExperiment(options);
+  const std::string csv = Slurp(fs::path(options.out_dir) / "tables/learning_curve.csv");
+  EXPECT_NE(csv.find("selection"), std::string::npos) << csv;
+  for (const char* rule : {"random,20", "d,20", "maximin,45"}) {
+    EXPECT_NE(csv.find(rule), std::string::npos) << rule << "\n" << csv;
+  }
+  const std::string metrics = Slurp(fs::path(options.out_dir) / "metrics.json");
+  EXPECT_NE(metrics.find("\"selection\": \"maximin\""), std::string::npos);
+  // Mean geometric error per (rule, size) from the CSV: columns selection, train poses,
+  // nominal, nominal_std, mcpc geometric, ...
+  std::map<std::string, double> mean;
+  std::stringstream lines(csv);
+  std::string line;
+  std::getline(lines, line);
+  while (std::getline(lines, line)) {
+    std::vector<std::string> cells;
+    std::stringstream row(line);
+    for (std::string cell; std::getline(row, cell, ',');) cells.push_back(cell);
+    mean[cells[0] + "," + cells[1]] = std::stod(cells[4]);
+  }
+  EXPECT_LT(mean["d,20"], mean["random,20"]);
+  // All 45 pool poses: every rule trains on the same poses.
+  EXPECT_DOUBLE_EQ(mean["d,45"], mean["random,45"]);
+  EXPECT_DOUBLE_EQ(mean["maximin,45"], mean["random,45"]);
+  // Resampling needs a test size.
+  options.config_path = WriteConfig(
+      "data: {train: " + std::string(IDCAL_SOURCE_DIR) + "/data/ur10/ur10_laser_tracker.csv}\n"
+      "learners: []\nlearning_curve: {train_sizes: [20], selection: [d, f]}\n");
   options.out_dir = (dir_ / "bad").string();
   EXPECT_THROW(RunExperiment(options), InputError);
   EXPECT_FALSE(fs::exists(dir_ / "bad"));

@@ -27,6 +27,11 @@ std::vector<TrainTestSplit> RandomSplits(int num_rows, int train_size, int repea
 std::vector<TrainTestSplit> FixedTestSplits(int num_rows, int train_size, int test_size,
                                             int repeats, uint64_t seed);
 
+// `repeats` splits, each with its own test set of test_size rows and train_size training rows
+// drawn from the rest (disjoint within a split); seeded, sorted.
+std::vector<TrainTestSplit> ResampledTestSplits(int num_rows, int train_size, int test_size,
+                                                int repeats, uint64_t seed);
+
 // k folds of rows 0..num_rows-1 as scikit-learn's KFold: the first num_rows % k folds have one row
 // more; with `shuffle` the rows are permuted by Rng(seed) first. Split f tests fold f and trains on
 // the rest. Throws std::invalid_argument unless 2 <= k <= num_rows.

@@ -51,6 +51,13 @@ struct AblationOptions {
 // training-set size, on the one fixed test set of split.test_size rows.
 struct LearningCurveOptions {
   std::vector<int> train_sizes;  // empty = no learning curve
+  // How each size's training poses are chosen from the pool (the poses not tested on):
+  // "random", or a pose-selection criterion (d, e, o1..o4, maximin: pose_selection.h) on the
+  // pool's joint angles alone. One curve per rule.
+  std::vector<std::string> selection = {"random"};
+  // Each repeat draws its own test set (else one test set for all repeats); with a
+  // deterministic rule the repeats then differ by their pools.
+  bool resample_test = false;
 
   void DeclareFields(FieldVisitor* v);
 };

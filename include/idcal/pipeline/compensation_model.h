@@ -46,6 +46,12 @@ struct CompensationPrediction {
   Eigen::Vector3d residual_stddev = Eigen::Vector3d::Zero();
 };
 
+// When a prediction leaves what the model was fitted on.
+struct ExtrapolationOptions {
+  double joint_margin = 0.05;  // [rad] beyond each joint's range over the training poses
+  double max_stddev_mm = 0.5;  // learners with a predictive variance: largest per-axis std-dev
+};
+
 struct CompensateOptions {
   double tolerance_mm = 1e-3;      // |p(q) - target| to reach
   int max_outer_iterations = 50;   // fixed-point rounds on the residual model
@@ -83,6 +89,11 @@ class CompensationModel {
   // p(q) is within the tolerance (fixed point on the residual model).
   CompensationResult Compensate(const Eigen::Vector3d& target, const Eigen::VectorXd& seed,
                                 const CompensateOptions& options = {}) const;
+  // "" when q lies within every joint's training range (plus the margin) and, for a learner with
+  // a predictive variance, the residual std-dev of `prediction` (when given) is within the
+  // threshold; else what is outside, e.g. "q3 1.92 > 1.75 + 0.05; residual std 0.8 mm".
+  std::string Extrapolation(const Eigen::VectorXd& q, const ExtrapolationOptions& options,
+                            const CompensationPrediction* prediction = nullptr) const;
   // A seed for a target: the training pose whose calibrated position is nearest to it.
   Eigen::VectorXd SeedFor(const Eigen::Vector3d& target) const;
 

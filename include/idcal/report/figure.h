@@ -52,6 +52,8 @@ struct LineSeries {
   std::string label;
   std::vector<double> x;
   std::vector<double> y;  // same length as x
+  int colour = -1;  // gnuplot line colour index (linetype); -1 = by the series' order
+  int dash = 0;     // gnuplot dash type (0 = solid)
 };
 
 // Several series as lines (with point markers unless points is false).
