@@ -254,17 +254,20 @@ Figure LearningCurveFigure(const ExperimentResults& results) {
 }
 
 void WriteFigures(const ExperimentResults& results, RunDirectory* run) {
-  if (!results.learning_curve.empty()) RenderFigure(LearningCurveFigure(results), run);
-  if (!results.models.empty()) RenderFigure(CalibrationFigure(results), run);
-  if (results.variants.empty()) return;
-  RenderFigure(LearnerBars(results, "fig4_learners", "residual_mse", "residual MSE [mm^2]"), run);
-  RenderFigure(LearnerBars(results, "fig4_learners_mae", "residual_mae", "residual MAE [mm]"), run);
-  RenderFigure(LearnerBars(results, "fig4_learners_r2", "residual_r2", "residual R^2"), run);
-  if (!results.ablation.empty()) RenderFigure(AblationFigure(results), run);
-  const VariantResult& main = *MainVariant(results);
-  RenderFigure(PredictedVsMeasured(main), run);
-  RenderFigure(AxisErrors(main, false), run);
-  RenderFigure(AxisErrors(main, true), run);
+  std::vector<Figure> figs;
+  if (!results.learning_curve.empty()) figs.push_back(LearningCurveFigure(results));
+  if (!results.models.empty()) figs.push_back(CalibrationFigure(results));
+  if (!results.variants.empty()) {
+    figs.push_back(LearnerBars(results, "fig4_learners", "residual_mse", "residual MSE [mm^2]"));
+    figs.push_back(LearnerBars(results, "fig4_learners_mae", "residual_mae", "residual MAE [mm]"));
+    figs.push_back(LearnerBars(results, "fig4_learners_r2", "residual_r2", "residual R^2"));
+    if (!results.ablation.empty()) figs.push_back(AblationFigure(results));
+    const VariantResult& main = *MainVariant(results);
+    figs.push_back(PredictedVsMeasured(main));
+    figs.push_back(AxisErrors(main, false));
+    figs.push_back(AxisErrors(main, true));
+  }
+  RenderFigures(figs, run);  // one gnuplot process for the run
 }
 
 }  // namespace internal

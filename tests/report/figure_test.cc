@@ -239,6 +239,27 @@ TEST_F(FigureTest, SeveralFiguresShareOneRunDirectory) {
   EXPECT_TRUE(fs::is_regular_file(root_ / "ablation_grid.gp"));
 }
 
+// One gnuplot process for several figures: each script resets, so a log axis or a palette of one
+// figure does not leak into the next; the pictures are the ones rendered alone.
+TEST_F(FigureTest, SeveralFiguresRenderInOneGnuplotProcess) {
+  {
+    RunDirectory run = RunDirectory::Create(root_.string(), false);
+    Figure log_lines = LineFigure();
+    std::get<LinePlot>(log_lines.data).log_x = true;
+    const std::vector<FigureFiles> files = RenderFigures({log_lines, BarFigure(), HeatFigure()}, &run);
+    ASSERT_EQ(files.size(), 3u);
+    EXPECT_EQ(files[1].png, "figures/mae_bars.png");
+    run.Commit();
+  }
+  for (const char* png : {"mae_bars.png", "ablation_grid.png"}) {
+    EXPECT_GT(fs::file_size(root_ / "figures" / png), 1000u) << png;
+  }
+  std::ifstream in(root_ / "figures" / "mae_bars.gp");
+  const std::string bars((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(bars.find("reset\n"), bars.find('\n') + 1);  // right after the comment line
+  EXPECT_NE(bars.find("unset output"), std::string::npos);
+}
+
 TEST(FigureValidationTest, InvalidFiguresAreRejected) {
   Figure bars = BarFigure();
   std::get<BarChart>(bars.data).series[1].values.pop_back();

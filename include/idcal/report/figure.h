@@ -119,6 +119,11 @@ bool GnuplotAvailable();
 // when it fails or produces no PNG.
 FigureFiles RenderFigure(const Figure& fig, RunDirectory* run,
                          const std::string& subdir = "figures");
+// The same for several figures (all in `subdir`) with one gnuplot process for all of them: the
+// scripts run in order, each beginning with `reset` and closing its output. When a PNG is missing
+// afterwards, the figures without one are rendered one by one to report gnuplot's own error.
+std::vector<FigureFiles> RenderFigures(const std::vector<Figure>& figs, RunDirectory* run,
+                                       const std::string& subdir = "figures");
 
 }  // namespace idcal
 
