@@ -43,7 +43,8 @@ void BM_CalibrateUr10WithCovariance(benchmark::State& state) {
   }
 }
 
-void BM_CalibrateSynthetic(benchmark::State& state, LinearSolverKind solver) {
+void BM_CalibrateSynthetic(benchmark::State& state, LinearSolverKind solver,
+                           TrustRegionKind strategy = TrustRegionKind::kLevenbergMarquardt) {
   const auto model = CreateKinematicModel("mcpc", Ur10Geometry());
   SyntheticRobotOptions options;
   options.seed = 1;
@@ -51,12 +52,14 @@ void BM_CalibrateSynthetic(benchmark::State& state, LinearSolverKind solver) {
   const SyntheticRobot robot = MakeSyntheticRobot(*model, options, static_cast<int>(state.range(0)));
   CalibratorOptions calibrator;
   calibrator.linear_solver = solver;
+  calibrator.trust_region = strategy;
   calibrator.compute_covariance = false;
   for (auto _ : state) {
     const CalibrationSummary summary =
         Calibrate(*model, robot.data.q, robot.data.measured, calibrator);
     benchmark::DoNotOptimize(summary.final_cost);
     state.counters["iterations"] = summary.iterations;
+    state.counters["ms_per_1000_poses"] = summary.total_seconds * 1e6 / state.range(0);
   }
 }
 
@@ -115,6 +118,13 @@ BENCHMARK_CAPTURE(BM_CalibrateSynthetic, dense_qr, LinearSolverKind::kDenseQr)
     ->Arg(10000)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK_CAPTURE(BM_CalibrateSynthetic, sparse_cholesky, LinearSolverKind::kSparseCholesky)
     ->Arg(10000)->Unit(benchmark::kMillisecond)->Iterations(3);
+// The scaling curve: total calibration time (identifiability included) against the number of
+// poses, dense normal equations with dogleg (the large-campaign settings).
+BENCHMARK_CAPTURE(BM_CalibrateSynthetic, scaling_normal_dogleg, LinearSolverKind::kDenseNormalCholesky,
+                  TrustRegionKind::kDogleg)
+    ->Arg(1000)->Arg(3000)->Arg(10000)->Arg(30000)->Arg(100000)
+    ->Unit(benchmark::kMillisecond)->Iterations(2);
+
 
 }  // namespace
 }  // namespace idcal
