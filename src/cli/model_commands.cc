@@ -25,18 +25,13 @@ namespace idcal {
 namespace cli {
 namespace {
 
-std::string F(double v) {
-  char b[40];
-  std::snprintf(b, sizeof(b), "%.10g", v);
-  return b;
-}
 
 void AddExtrapolationFlags(FlagSet* flags) {
   const ExtrapolationOptions defaults;
   flags->Add({"joint-margin", "RAD", "flag joint vectors beyond the training poses' range of a "
-                                     "joint by more than this", F(defaults.joint_margin)})
+                                     "joint by more than this", FormatNumber(defaults.joint_margin)})
       .Add({"max-std", "MM", "flag predictions whose residual std-dev (learners with a variance) "
-                             "exceeds this", F(defaults.max_stddev_mm)});
+                             "exceeds this", FormatNumber(defaults.max_stddev_mm)});
 }
 
 ExtrapolationOptions ExtrapolationFlags(const FlagSet& flags) {
@@ -148,9 +143,9 @@ int RunPredict(const std::vector<std::string>& args, std::ostream& out) {
     p.residual = p.compensated - p.calibrated;
     csv << joints.ids[i];
     for (const Eigen::Vector3d* v : {&p.calibrated, &p.residual, &p.compensated}) {
-      for (int c = 0; c < 3; ++c) csv << "," << F((*v)(c));
+      for (int c = 0; c < 3; ++c) csv << "," << FormatNumber((*v)(c));
     }
-    for (int c = 0; c < 3; ++c) csv << "," << (p.has_stddev ? F(p.residual_stddev(c)) : "");
+    for (int c = 0; c < 3; ++c) csv << "," << (p.has_stddev ? FormatNumber(p.residual_stddev(c)) : "");
     csv << "," << CsvText(outside) << "\n";
   }
   WriteTextFile(flags.Get("out"), csv.str());
@@ -214,11 +209,11 @@ int RunCompensate(const std::vector<std::string>& args, std::ostream& out) {
     const std::string outside = model.Extrapolation(r.q, extrapolation, &at);
     if (!outside.empty()) ++flagged;
     csv << targets.ids[i];
-    for (int j = 0; j < r.q.size(); ++j) csv << "," << F(r.q(j));
+    for (int j = 0; j < r.q.size(); ++j) csv << "," << FormatNumber(r.q(j));
     const Eigen::Vector3d predicted = model.BaseToFrame(r.predicted, frame);
-    csv << "," << F(predicted(0)) << "," << F(predicted(1)) << "," << F(predicted(2)) << ","
-        << F(r.error_mm) << "," << r.iterations << "," << r.status << "," << F(r.nominal_target(0))
-        << "," << F(r.nominal_target(1)) << "," << F(r.nominal_target(2)) << ","
+    csv << "," << FormatNumber(predicted(0)) << "," << FormatNumber(predicted(1)) << "," << FormatNumber(predicted(2)) << ","
+        << FormatNumber(r.error_mm) << "," << r.iterations << "," << r.status << "," << FormatNumber(r.nominal_target(0))
+        << "," << FormatNumber(r.nominal_target(1)) << "," << FormatNumber(r.nominal_target(2)) << ","
         << CsvText(outside) << "\n";
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -13,6 +13,13 @@
 namespace idcal {
 namespace cli {
 
+// A number as CSV and terminal output print it (%.10g).
+inline std::string FormatNumber(double v) {
+  char b[40];
+  std::snprintf(b, sizeof(b), "%.10g", v);
+  return b;
+}
+
 // "q1" .. "qn".
 inline std::vector<std::string> JointColumns(int n) {
   std::vector<std::string> names;

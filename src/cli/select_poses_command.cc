@@ -17,11 +17,6 @@ namespace idcal {
 namespace cli {
 namespace {
 
-std::string Num(double v) {
-  char b[40];
-  std::snprintf(b, sizeof(b), "%.10g", v);
-  return b;
-}
 
 // N joint vectors inside the robot's limits: uniform, or a Latin hypercube (each joint's range
 // cut into N strata, one sample per stratum, strata shuffled independently per joint).
@@ -179,8 +174,8 @@ int RunSelectPoses(const std::vector<std::string>& args, std::ostream& out) {
   for (size_t k = 0; k < result.chosen.size(); ++k) {
     const int row = result.chosen[k];
     csv << k + 1 << "," << candidates.ids[row];
-    for (int j = 0; j < n; ++j) csv << "," << Num(candidates.values(row, j));
-    csv << "," << Num(result.criterion[k]) << "\n";
+    for (int j = 0; j < n; ++j) csv << "," << FormatNumber(candidates.values(row, j));
+    csv << "," << FormatNumber(result.criterion[k]) << "\n";
   }
   WriteTextFile(flags.Get("out"), csv.str());
 
@@ -193,14 +188,14 @@ int RunSelectPoses(const std::vector<std::string>& args, std::ostream& out) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   out << "chose " << result.chosen.size() << " of " << candidates.values.rows() << " candidates"
       << (keep.rows() > 0 ? " after " + std::to_string(keep.rows()) + " kept poses" : "") << " by "
-      << flags.Get("criterion") << " (" << result.exchanges << " exchanges) in " << Num(seconds)
-      << " s; criterion " << Num(result.criterion.back()) << "\n"
+      << flags.Get("criterion") << " (" << result.exchanges << " exchanges) in " << FormatNumber(seconds)
+      << " s; criterion " << FormatNumber(result.criterion.back()) << "\n"
       << "model " << model->Name() << ": rank " << report.rank << " of " << model->NumParameters()
-      << ", condition number " << Num(report.condition_number) << "; predicted std-devs at "
-      << Num(noise) << " mm noise:\n";
+      << ", condition number " << FormatNumber(report.condition_number) << "; predicted std-devs at "
+      << FormatNumber(noise) << " mm noise:\n";
   const std::vector<ParameterInfo>& info = model->Parameters();
   for (int k : report.free) {
-    out << "  " << info[k].name << " " << Num(stddev(k)) << " " << ParameterUnitToString(info[k].unit)
+    out << "  " << info[k].name << " " << FormatNumber(stddev(k)) << " " << ParameterUnitToString(info[k].unit)
         << "\n";
   }
   out << "wrote " << flags.Get("out") << "\n";

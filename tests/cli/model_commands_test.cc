@@ -40,6 +40,23 @@ class ModelCommands : public ::testing::Test {
     b << in.rdbuf();
     return b.str();
   }
+  // Writes t.csv with the predicted position of pose 7 of p.csv (a predict output), then
+  // compensates it from the joints of q.csv with `model`; returns the compensate CSV.
+  std::string CompensatePredicted(const std::string& model) {
+    const std::string p = Slurp(dir_ / "p.csv");
+    std::stringstream row(p.substr(p.find("\n7,") + 1));
+    std::vector<std::string> cells;
+    for (std::string cell; std::getline(row, cell, ',');) cells.push_back(cell);
+    std::ofstream(dir_ / "t.csv") << "id,x,y,z\n7," << cells[7] << "," << cells[8] << "," << cells[9]
+                                  << "\n";
+    EXPECT_EQ(Run({"compensate", "--model", model, "--targets", (dir_ / "t.csv").string(),
+                   "--seed-joints", (dir_ / "q.csv").string(), "--out", (dir_ / "c.csv").string(),
+                   "--force"}),
+              0)
+        << err_.str();
+    return Slurp(dir_ / "c.csv");
+  }
+
   fs::path dir_;
   std::string model_;
   std::ostringstream out_, err_;
@@ -64,16 +81,7 @@ TEST_F(ModelCommands, PredictAndCompensate) {
   EXPECT_NE(p.find("predicted_x"), std::string::npos);
   EXPECT_NE(p.find("\n7,"), std::string::npos);
   // Compensate the predicted position of that pose: the joints come back near the command.
-  std::stringstream row(p.substr(p.find("\n7,") + 1));
-  std::string cell;
-  std::vector<std::string> cells;
-  while (std::getline(row, cell, ',')) cells.push_back(cell);
-  std::ofstream(dir_ / "t.csv") << "id,x,y,z\n7," << cells[7] << "," << cells[8] << "," << cells[9] << "\n";
-  ASSERT_EQ(Run({"compensate", "--model", model_, "--targets", (dir_ / "t.csv").string(),
-                 "--seed-joints", (dir_ / "q.csv").string(), "--out", (dir_ / "c.csv").string()}),
-            0)
-      << err_.str();
-  const std::string c = Slurp(dir_ / "c.csv");
+  const std::string c = CompensatePredicted(model_);
   EXPECT_NE(c.find(",ok,"), std::string::npos) << c;
   EXPECT_EQ(Run({"predict", "--model", model_, "--joints", (dir_ / "t.csv").string(), "--out",
                  (dir_ / "x.csv").string()}),
@@ -146,17 +154,7 @@ TEST_F(ModelCommands, ErrorTermsGoThroughCompensateAndExportSaysWhatItCannotCarr
                  (dir_ / "p.csv").string()}),
             0)
       << err_.str();
-  const std::string p = Slurp(dir_ / "p.csv");
-  std::stringstream row(p.substr(p.find("\n7,") + 1));
-  std::string cell;
-  std::vector<std::string> cells;
-  while (std::getline(row, cell, ',')) cells.push_back(cell);
-  std::ofstream(dir_ / "t.csv") << "id,x,y,z\n7," << cells[7] << "," << cells[8] << "," << cells[9] << "\n";
-  ASSERT_EQ(Run({"compensate", "--model", model, "--targets", (dir_ / "t.csv").string(),
-                 "--seed-joints", (dir_ / "q.csv").string(), "--out", (dir_ / "c.csv").string()}),
-            0)
-      << err_.str();
-  EXPECT_NE(Slurp(dir_ / "c.csv").find(",ok,"), std::string::npos);
+  EXPECT_NE(CompensatePredicted(model).find(",ok,"), std::string::npos);
   EXPECT_EQ(Run({"export", "--model", model, "--format", "dh-table"}), 2);
   EXPECT_NE(err_.str().find("cannot carry the model's error terms (compliance(2,3))"),
             std::string::npos)
