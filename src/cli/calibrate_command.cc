@@ -138,15 +138,26 @@ int RunCalibrate(const std::vector<std::string>& input, std::ostream& out) {
   const PoseDataset train_base = stage.InBase(train);
   std::unique_ptr<PoseDataset> test;
   if (tables.test) test = std::make_unique<PoseDataset>(stage.InBase(*tables.test));
-  RunDirectory run = RunDirectory::Create(flags.Get("out"), flags.GetSwitch("force"));
-
   JsonValue metrics = CalibrationMetrics(model, summary, options, train_base, test.get());
+  metrics.Set("outliers", OutliersJson(stage.outliers()));
+  // Never a non-finite result: nothing is written.
+  const Eigen::MatrixXd fitted = model.Positions(summary.parameters, train_base.q);
+  if (!summary.parameters.allFinite() || !fitted.allFinite()) {
+    throw std::runtime_error("the calibration produced non-finite parameters or positions; "
+                             "nothing written to " + flags.Get("out"));
+  }
+  RunDirectory run = RunDirectory::Create(flags.Get("out"), flags.GetSwitch("force"));
   if (stage.registration() != nullptr) metrics.Set("registration", stage.registration()->ToJson());
   run.WriteFile("calibration.yaml", CalibrationYaml(model, summary, options, stage.registration()));
   run.WriteFile("residuals.csv", ResidualsCsv(model, summary.parameters, train_base, test.get()));
   run.WriteFile("metrics.json", metrics.Dump() + "\n");
   run.Commit();
   for (const std::string& w : stage.warnings()) std::cerr << "warning: " << w << "\n";
+  if (!stage.outliers().empty()) {
+    std::cerr << "warning: " << stage.outliers().size() << " outlier pose(s) beyond "
+              << pipeline.calibration.outlier_threshold << " robust std-devs: "
+              << OutliersText(stage.outliers()) << "\n";
+  }
   if (const Registration* r = stage.registration(); r != nullptr && r->frame) {
     out << "registered instrument <- base on " << r->num_poses << " poses: nominal error "
         << r->mean_mm << " mm mean, " << r->max_mm << " mm max; tool point "

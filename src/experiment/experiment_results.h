@@ -37,6 +37,8 @@ struct ModelResult {
   // With calibration.selection: each split's choice (nested: on its training part only), the
   // choice on every training row, and that one choice fixed and evaluated on every split
   // (non-nested: it has seen the splits' test poses).
+  std::vector<PoseOutlier> outliers;   // of the fit on every training row
+  std::vector<int> rejected;           // per split: poses calibration.reject_outliers dropped
   std::vector<std::shared_ptr<const TermSelectionResult>> selections;
   std::shared_ptr<const TermSelectionResult> full_selection;
   std::vector<ErrorStats> non_nested_held_out;

@@ -119,6 +119,10 @@ JsonValue CalibrationJson(const ModelResult& m) {
   entry.Set("held_out", SplitStatsJson(m.held_out));
   entry.Set("nominal_held_out", SplitStatsJson(m.model_nominal));
   if (m.full_selection != nullptr) entry.Set("selection", SelectionJson(m));
+  entry.Set("outliers", OutliersJson(m.outliers));
+  JsonValue rejected = JsonValue::Array();
+  for (int n : m.rejected) rejected.Push(n);
+  entry.Set("rejected_per_split", rejected);
   return entry;
 }
 

@@ -244,6 +244,7 @@ ResultTable CalibrationTable(const ExperimentResults& results) {
   table.AddNumberColumn("held-out mean", "mm", BestMode::kMin);
   table.AddNumberColumn("held-out max", "mm", BestMode::kMin);
   table.AddNumberColumn("solve", "ms");
+  table.AddNumberColumn("outliers");
   const auto split_stat = [&](const std::vector<ErrorStats>& stats, double ErrorStats::*field) {
     std::vector<double> values;
     for (const ErrorStats& s : stats) values.push_back(s.*field);
@@ -259,11 +260,13 @@ ResultTable CalibrationTable(const ExperimentResults& results) {
                   TableCell::Number(m.in_sample.max_mm, 3),
                   split_stat(m.held_out, &ErrorStats::mean_mm),
                   split_stat(m.held_out, &ErrorStats::max_mm),
-                  TableCell::Number(m.full.seconds * 1e3, 1)});
+                  TableCell::Number(m.full.seconds * 1e3, 1),
+                  TableCell::Number(static_cast<double>(m.outliers.size()), 0)});
   }
   table.set_footnote("rank: identifiable parameters; cond: condition number of the scaled "
                      "Jacobian of the free parameters; solve: trust-region solver time of the "
-                     "in-sample fit.");
+                     "in-sample fit; outliers: training poses beyond calibration.outlier_threshold "
+                     "robust std-devs in that fit (listed in metrics.json).");
   return table;
 }
 

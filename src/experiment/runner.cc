@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <map>
 #include <optional>
@@ -151,6 +152,7 @@ void AddHeldOut(const Inputs& in, const std::vector<GeometricStage>& geometries,
         PositionErrorStats(own.Positions(own.NominalParameters(), test.q), measured));
     r->held_out.push_back(PositionErrorStats(stage.Positions(test), measured));
     r->iterations.push_back(stage.calibration() ? stage.calibration()->iterations : 0);
+    r->rejected.push_back(static_cast<int>(stage.rejected().size()));
     r->test_ids.push_back(test.ids);
     if (stage.selection() != nullptr) {
       r->selections.push_back(std::make_shared<const TermSelectionResult>(*stage.selection()));
@@ -189,6 +191,11 @@ ModelResult EvaluateModel(const ExperimentConfig& config, int m, const Inputs& i
   r.identifiability = ToJson(model, r.full.identifiability);
   if (full.registration() != nullptr) r.registration = full.registration()->ToJson();
   r.warnings = full.warnings();
+  r.outliers = full.outliers();
+  if (!r.outliers.empty()) {
+    r.warnings.push_back(std::to_string(r.outliers.size()) + " outlier pose(s) on all training "
+                         "poses: " + OutliersText(r.outliers));
+  }
   AddHeldOut(in, geometries, &r);
   if (full.selection() != nullptr) {
     // The non-nested counterpart: the choice made on every training row, fixed, on each split.
@@ -275,6 +282,28 @@ void EvaluateAblation(const ExperimentConfig& config, const Inputs& in,
     ProtocolOptions cell_protocol = tuned;
     if (!CellKeepsGeometry(config, cell.config)) cell_protocol.geometries = nullptr;
     results->ablation.push_back({cell.settings, RunProtocol(in.data, in.splits, p, cell_protocol)});
+  }
+}
+
+// Throws std::runtime_error naming the first reported error statistic that is not finite.
+void CheckFiniteResults(const ExperimentResults& results) {
+  const auto check = [](const ErrorStats& e, const std::string& what) {
+    if (!std::isfinite(e.mean_mm) || !std::isfinite(e.max_mm) || !std::isfinite(e.rms_mm)) {
+      throw std::runtime_error("non-finite result: " + what + " (mean " +
+                               std::to_string(e.mean_mm) + " mm); no results written");
+    }
+  };
+  for (const ModelResult& m : results.models) {
+    if (m.full.usable) check(m.in_sample, m.model + " in-sample error");
+    for (size_t s = 0; s < m.held_out.size(); ++s) {
+      check(m.held_out[s], m.model + " held-out error of split " + std::to_string(s));
+    }
+  }
+  for (const VariantResult& v : results.variants) {
+    for (const SplitOutcome& s : v.result.splits) {
+      check(s.compensated, v.model + " " + v.learner + " " + v.variant +
+                               " compensated error of split " + std::to_string(s.index));
+    }
   }
 }
 
@@ -445,6 +474,8 @@ RunReport RunExperiment(const RunOptions& options) {
       EvaluateAblation(config, in, protocol, &results);
     }
     results.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    // Never a non-finite result: the partial directory is moved aside as failed.
+    CheckFiniteResults(results);
     // 4. Outputs; metrics.json and provenance last.
     RunReport report;
     report.summary = internal::WriteTablesAndFigures(results, &run);

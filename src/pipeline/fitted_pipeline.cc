@@ -1,9 +1,14 @@
 #include "idcal/pipeline/fitted_pipeline.h"
 
+#include <cmath>
+
+#include <algorithm>
+
 #include <cstdio>
 #include <stdexcept>
 
 #include "idcal/core/error.h"
+#include "idcal/core/statistics.h"
 #include "idcal/kinematics/model_factory.h"
 #include "idcal/pipeline/feature_transform.h"
 #include "idcal/regression/pipeline.h"
@@ -111,7 +116,91 @@ void CheckNominalError(const PipelineConfig& config, const RobotGeometry& robot,
   throw InputError(train.source, 0, "calibration.tool_point", message);
 }
 
+// The largest magnitude [mm] a measured coordinate may have (1 km): anything beyond is a unit,
+// an overflow or a typing error, never a pose.
+constexpr double kMaxCoordinateMm = 1e6;
+
+void CheckCoordinates(const PoseDataset& train) {
+  for (int k = 0; k < train.NumPoints(); ++k) {
+    const Eigen::MatrixXd& points = train.Point(k);
+    for (Eigen::Index i = 0; i < points.rows(); ++i) {
+      for (int c = 0; c < 3; ++c) {
+        const double v = points(i, c);
+        if (std::isfinite(v) && std::abs(v) <= kMaxCoordinateMm) continue;
+        const std::string column = (k == 0 ? std::string("meas_") : "meas" + std::to_string(k + 1) + "_") +
+                                   "xyz"[c];
+        const int line = i < static_cast<Eigen::Index>(train.lines.size()) ? train.lines[i] : 0;
+        char value[64];
+        std::snprintf(value, sizeof(value), "%.6g", v);
+        throw InputError(train.source, line, column,
+                         "pose " + std::to_string(train.ids[i]) + ": measured coordinate " + value +
+                             " mm is not a position (the bound is +-1e6 mm)");
+      }
+    }
+  }
+}
+
+// One pose beyond calibration.max_pose_error from the nominal prediction: an error at its line,
+// or a warning per pose with pose_check: warning.
+void CheckPoseErrors(const PipelineConfig& config, const PoseDataset& train,
+                     const PoseDataset& base_train, const KinematicModel& nominal,
+                     std::vector<std::string>* warnings) {
+  const Eigen::VectorXd error =
+      (nominal.Positions(nominal.NominalParameters(), base_train.q) - base_train.measured)
+          .rowwise()
+          .norm();
+  const double limit = config.calibration.max_pose_error;
+  for (Eigen::Index i = 0; i < error.size(); ++i) {
+    if (!(error(i) > limit)) continue;
+    const std::string message = "pose " + std::to_string(train.ids[i]) + " is " + Mm(error(i)) +
+                                " mm from the nominal prediction (calibration.max_pose_error = " +
+                                Mm(limit) + " mm): a lost beam, a re-seated target or a typing error?";
+    if (config.calibration.pose_check == "warning") {
+      warnings->push_back(message);
+      continue;
+    }
+    const int line = i < static_cast<Eigen::Index>(train.lines.size()) ? train.lines[i] : 0;
+    throw InputError(train.source, line, "meas_x", message + " (calibration.pose_check: warning "
+                                                             "keeps it)");
+  }
+}
+
+// Robust z-scores of the residual norms of tool point 1: (r - median) / (1.4826 MAD).
+Eigen::VectorXd RobustZ(const Eigen::VectorXd& r) {
+  std::vector<double> v(r.data(), r.data() + r.size());
+  const double median = Median(v);
+  for (double& x : v) x = std::abs(x - median);
+  const double scale = 1.4826 * Median(v);
+  return scale > 0 ? Eigen::VectorXd((r.array() - median) / scale)
+                   : Eigen::VectorXd::Zero(r.size());
+}
+
 }  // namespace
+
+JsonValue OutliersJson(const std::vector<PoseOutlier>& outliers) {
+  JsonValue out = JsonValue::Array();
+  for (const PoseOutlier& o : outliers) {
+    JsonValue entry = JsonValue::Object();
+    entry.Set("id", o.id);
+    entry.Set("line", o.line);
+    entry.Set("residual_mm", o.residual_mm);
+    entry.Set("z", o.z);
+    entry.Set("rejected", o.rejected);
+    out.Push(entry);
+  }
+  return out;
+}
+
+std::string OutliersText(const std::vector<PoseOutlier>& outliers) {
+  std::string out;
+  char buffer[160];
+  for (const PoseOutlier& o : outliers) {
+    std::snprintf(buffer, sizeof(buffer), "pose %lld (line %d): %.3g mm, z %.3g%s", o.id, o.line,
+                  o.residual_mm, o.z, o.rejected ? ", rejected" : "");
+    out += (out.empty() ? "" : "; ") + std::string(buffer);
+  }
+  return out;
+}
 
 GeometricStage GeometricStage::Fit(const PipelineConfig& config, const PoseDataset& train) {
   return Fit(config, train, /*calibrate=*/true);
@@ -140,6 +229,7 @@ GeometricStage GeometricStage::Fit(const PipelineConfig& config, const PoseDatas
   }
   RobotGeometry robot = config.calibration.Robot();
   CheckJoints(train, config.calibration, robot.NumJoints());
+  CheckCoordinates(train);
   const MeasurementOptions& measurement = config.calibration.calibrator.measurement;
   const MeasurementLayout layout = measurement.LayoutOf(train);
   PoseDataset base_train = train;
@@ -165,6 +255,7 @@ GeometricStage GeometricStage::Fit(const PipelineConfig& config, const PoseDatas
   stage.nominal_model_ = CreateKinematicModel("dh", robot, layout);
   CheckNominalError(config, robot, train, base_train, *stage.nominal_model_,
                     stage.registration_.get());
+  CheckPoseErrors(config, train, base_train, *stage.nominal_model_, &stage.warnings_);
   GeometryOptions geometry = config.calibration;
   if (calibrate && !geometry.IsNominal() && geometry.selection.enabled()) {
     auto selection = std::make_shared<TermSelectionResult>(
@@ -182,6 +273,57 @@ GeometricStage GeometricStage::Fit(const PipelineConfig& config, const PoseDatas
     if (!summary->usable) {
       throw std::runtime_error("geometric calibration failed: " + summary->message);
     }
+    // Outliers: reported always; with reject_outliers, dropped and refitted until none is left.
+    std::vector<int> kept(static_cast<size_t>(base_train.NumPoses()));
+    for (int i = 0; i < base_train.NumPoses(); ++i) kept[i] = i;
+    const auto residuals = [&](const Eigen::VectorXd& params) {
+      return Eigen::VectorXd(
+          (model->Positions(params, base_train.q) - base_train.measured).rowwise().norm());
+    };
+    const double reject = geometry.reject_outliers;
+    for (int round = 0; reject > 0 && round < 10; ++round) {
+      const Eigen::VectorXd r = residuals(summary->parameters);
+      const Eigen::VectorXd z = RobustZ(r(kept));
+      std::vector<int> next;
+      for (size_t k = 0; k < kept.size(); ++k) {
+        if (z(static_cast<Eigen::Index>(k)) > reject) {
+          stage.rejected_.push_back(base_train.ids[kept[k]]);
+        } else {
+          next.push_back(kept[k]);
+        }
+      }
+      if (next.size() == kept.size()) break;
+      if (static_cast<int>(next.size()) < 2) {
+        throw InputError(train.source, 0, "calibration.reject_outliers",
+                         "rejecting beyond " + Mm(reject) + " robust std-devs leaves fewer than "
+                         "two poses");
+      }
+      kept = next;
+      summary = std::make_shared<CalibrationSummary>(Calibrate(
+          *model, MakeMeasurementSet(base_train.Subset(kept), measurement), geometry.calibrator));
+      if (!summary->usable) {
+        throw std::runtime_error("geometric calibration failed after rejecting outliers: " +
+                                 summary->message);
+      }
+    }
+    const Eigen::VectorXd r = residuals(summary->parameters);
+    // The scale of the kept poses judges every pose, the rejected ones included.
+    std::vector<double> kept_r(kept.size());
+    for (size_t k = 0; k < kept.size(); ++k) kept_r[k] = r(kept[k]);
+    const double median = Median(kept_r);
+    for (double& x : kept_r) x = std::abs(x - median);
+    const double scale = 1.4826 * Median(kept_r);
+    for (int i = 0; i < base_train.NumPoses(); ++i) {
+      const double z = scale > 0 ? (r(i) - median) / scale : 0.0;
+      const bool rejected = std::find(stage.rejected_.begin(), stage.rejected_.end(),
+                                      base_train.ids[i]) != stage.rejected_.end();
+      if (z > geometry.outlier_threshold || rejected) {
+        const int line = i < static_cast<int>(train.lines.size()) ? train.lines[i] : 0;
+        stage.outliers_.push_back({base_train.ids[i], line, r(i), z, rejected});
+      }
+    }
+    std::sort(stage.outliers_.begin(), stage.outliers_.end(),
+              [](const PoseOutlier& a, const PoseOutlier& b) { return a.z > b.z; });
     stage.params_ = summary->parameters;
     stage.calibration_ = summary;
   }
@@ -267,9 +409,15 @@ FittedPipeline FittedPipeline::FitWithGeometry(const PipelineConfig& config,
     fitted.config_.calibration.selection = TermSelectionOptions();
   }
   fitted.geometry_ = std::move(geometry);
+  const std::vector<long long>& rejected = fitted.geometry_.rejected();
+  std::vector<int> rows;
+  for (int i = 0; i < train.NumPoses(); ++i) {
+    if (std::find(rejected.begin(), rejected.end(), train.ids[i]) == rejected.end()) rows.push_back(i);
+  }
+  const PoseDataset learn = rejected.empty() ? train : train.Subset(rows);
   std::shared_ptr<Regressor> learner = MakePipelineLearner(config);
-  fitted.training_rows_ = TrainWithDiffusion(config, PipelineFeatures(config, train),
-                                             fitted.geometry_.Residuals(train), learner.get());
+  fitted.training_rows_ = TrainWithDiffusion(config, PipelineFeatures(config, learn),
+                                             fitted.geometry_.Residuals(learn), learner.get());
   fitted.learner_ = learner;
   return fitted;
 }

@@ -72,6 +72,24 @@ void GeometryOptions::DeclareFields(FieldVisitor* v, bool with_model) {
                                       "is refused as a wrong robot, tool point, frame or unit")
                .Above(0),
            &max_nominal_error);
+  v->Visit(Field("max_pose_error", "one pose farther than this [mm] from the nominal prediction "
+                                   "(after registration) is refused (pose_check: error) or "
+                                   "reported (warning)")
+               .Above(0),
+           &max_pose_error);
+  v->Visit(Field("pose_check", "what a pose beyond max_pose_error is: an input error or a warning")
+               .Choices({"error", "warning"}),
+           &pose_check);
+  v->Visit(Field("outlier_threshold", "poses whose residual norm is more than this many robust "
+                                      "standard deviations (1.4826 MAD) above the median are "
+                                      "reported as outliers after the calibration")
+               .Above(0),
+           &outlier_threshold);
+  v->Visit(Field("reject_outliers", "> 0: fit, drop the poses beyond this many robust standard "
+                                    "deviations, refit until none is dropped (ids recorded); "
+                                    "0 = keep every pose")
+               .Min(0),
+           &reject_outliers);
   VisitSectionList(v, Field("terms", "physical error terms appended to the model: compliance, "
                                      "gravity_shape, harmonics (empty = geometry only)"),
                    &terms);

@@ -46,7 +46,7 @@ TEST_F(RobotFrameCli, ToolPointFlagTakesNegativeValuesInBothForms) {
   // Allowed explicitly, it is the calibration's start: its nominal is in calibration.yaml.
   const fs::path out = dir_ / "run";
   ASSERT_EQ(Run({"calibrate", "--train", kUr10Data, "--model", "mcpc", "--tool-point=-0.26,0.31,93.21",
-                 "--set", "calibration.max_nominal_error=1000", "--out", out.string()}),
+                 "--set", "calibration.max_nominal_error=1000", "--set", "calibration.max_pose_error=1000", "--out", out.string()}),
             0)
       << err_.str();
   EXPECT_NE(Slurp(out / "calibration.yaml").find("{name: tool_x, unit: \"mm\", nominal: -0.26"),

@@ -22,6 +22,7 @@
 
 #include "idcal/calibration/calibrator.h"
 #include "idcal/calibration/registration.h"
+#include "idcal/core/json_writer.h"
 #include "idcal/data/dataset.h"
 #include "idcal/kinematics/kinematic_model.h"
 #include "idcal/pipeline/pipeline_config.h"
@@ -46,7 +47,25 @@ struct PipelinePrediction {
 // robot's tool point is kept. Before calibrating, the mean nominal error is checked against
 // calibration.max_nominal_error: a wrong tool point, robot, frame or unit is refused with the
 // numbers (and, in the base frame, the tool point the poses suggest) instead of being calibrated
-// into nonsense.
+// into nonsense. Before anything, a measured coordinate that is not finite or beyond 1e6 mm is an
+// input error at its line; after the registration so is one pose beyond
+// calibration.max_pose_error (or a warning). After the calibration, outliers are reported, and
+// rejected with calibration.reject_outliers.
+
+// A training pose whose calibration residual stands out (robust z-score).
+struct PoseOutlier {
+  long long id = 0;
+  int line = 0;             // source line of the pose
+  double residual_mm = 0;   // |calibrated - measured| of tool point 1
+  double z = 0;             // (residual - median) / (1.4826 MAD)
+  bool rejected = false;    // dropped by calibration.reject_outliers
+};
+
+// [{id, line, residual_mm, z, rejected}, ...] (largest z first).
+JsonValue OutliersJson(const std::vector<PoseOutlier>& outliers);
+// "pose 12 (line 14): 20.1 mm, z 8.3, rejected; ..." for messages.
+std::string OutliersText(const std::vector<PoseOutlier>& outliers);
+
 class GeometricStage {
  public:
   // Calibrates (or takes the nominal model, or paper mode) on `train`. Throws InputError on data
@@ -83,6 +102,11 @@ class GeometricStage {
   const Eigen::VectorXd& parameters() const { return params_; }
   // Null unless this stage was calibrated by Fit.
   const CalibrationSummary* calibration() const { return calibration_.get(); }
+  // Training poses beyond calibration.outlier_threshold after the calibration (largest z
+  // first), the rejected ones included.
+  const std::vector<PoseOutlier>& outliers() const { return outliers_; }
+  // Ids of the training poses calibration.reject_outliers dropped (the learner skips them too).
+  const std::vector<long long>& rejected() const { return rejected_; }
   // Null unless Fit ran a term selection (calibration.selection); the model has its terms.
   const TermSelectionResult* selection() const { return selection_.get(); }
   // Null unless a registration was made (or restored).
@@ -101,6 +125,8 @@ class GeometricStage {
   std::shared_ptr<const CalibrationSummary> calibration_;
   std::shared_ptr<const Registration> registration_;
   std::shared_ptr<const TermSelectionResult> selection_;
+  std::vector<PoseOutlier> outliers_;
+  std::vector<long long> rejected_;
   std::vector<std::string> warnings_;
 };
 

@@ -51,6 +51,16 @@ struct GeometryOptions {
   // A mean nominal error [mm] above this (after the registration, with instrument-frame data) is
   // refused as a wrong robot, tool point, frame or unit rather than calibrated.
   double max_nominal_error = 50.0;
+  // One pose whose measured point is farther than this [mm] from the nominal prediction (after
+  // the registration) is an input error naming its line, or a warning with pose_check: warning.
+  double max_pose_error = 100.0;
+  std::string pose_check = "error";  // error | warning
+  // After every calibration: poses whose residual norm lies more than this many robust standard
+  // deviations (1.4826 MAD) above the median are reported as outliers.
+  double outlier_threshold = 5.0;
+  // > 0: fit, drop the poses beyond this many robust standard deviations, refit, until none is
+  // dropped (at most 10 rounds); the dropped ids are recorded. 0 = keep every pose.
+  double reject_outliers = 0.0;
   // Physical error terms appended to the model (error_terms.h); empty = geometry only.
   std::vector<ErrorTermSpec> terms;
   // Greedy choice of further terms (and of the prior's weight) by inner CV on each training
