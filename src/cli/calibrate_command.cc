@@ -43,6 +43,8 @@ const std::vector<KeyFlag>& CalibrateKeyFlags() {
       {"solver", "calibration.solver", "NAME", false, false},
       {"max-iterations", "calibration.max_iterations", "N", false, false},
       {"fix", "calibration.fix", "NAMES", false, true},
+      {"reject-outliers", "calibration.reject_outliers", "K", false, false},
+      {"pose-check", "calibration.pose_check", "error|warning", false, false},
   };
   return flags;
 }
