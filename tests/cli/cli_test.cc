@@ -79,6 +79,42 @@ TEST_F(CliTest, BadDataNamesFileLineAndColumnAndWritesNothing) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+// The absurd value: one coordinate of 1e308 mm (finite, so the CSV reader takes it) is an
+// input error at its line and column, and nothing is written; shifted poses are reported.
+TEST_F(CliTest, AbsurdCoordinatesExitTwoAndGrossErrorsAreReported) {
+  std::ifstream in(std::string(IDCAL_SOURCE_DIR) + "/data/ur10/ur10_laser_tracker.csv");
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  // meas_x is the 8th column (id, q1..q6, meas_x).
+  const auto with_meas_x = [&](int row, const std::string& value) {
+    std::vector<std::string> copy = lines;
+    std::string& line = copy[row];
+    size_t start = 0;
+    for (int c = 0; c < 7; ++c) start = line.find(',', start) + 1;
+    const size_t end = line.find(',', start);
+    line.replace(start, end - start, value);
+    std::string text;
+    for (const std::string& l : copy) text += l + "\n";
+    return text;
+  };
+  const fs::path out = dir_ / "run";
+  const std::string absurd = Write("absurd.csv", with_meas_x(5, "1e308"));
+  EXPECT_EQ(Run({"calibrate", "--train", absurd, "--model", "mcpc", "--out", out.string()}), 2);
+  EXPECT_NE(err_.str().find("absurd.csv:6: field 'meas_x'"), std::string::npos) << err_.str();
+  EXPECT_FALSE(fs::exists(out));
+  // One pose moved by about 70 mm in x: calibrated (within max_pose_error) and listed as an
+  // outlier in metrics.json.
+  const std::string shifted = Write("shifted.csv", with_meas_x(9, "-600"));
+  EXPECT_EQ(Run({"calibrate", "--train", shifted, "--model", "mcpc", "--set",
+                 "calibration.pose_check=warning", "--out", out.string()}),
+            0)
+      << err_.str();
+  const std::string metrics = Slurp(out / "metrics.json");
+  const size_t at = metrics.find("\"outliers\"");
+  ASSERT_NE(at, std::string::npos) << metrics;
+  EXPECT_NE(metrics.find("\"id\": 13", at), std::string::npos) << metrics.substr(at, 200);
+}
+
 TEST_F(CliTest, BadFlagsAreUsageErrors) {
   const std::string out = (dir_ / "run").string();
   EXPECT_EQ(Run({"calibrate", "--train", kData, "--model", "screw", "--out", out}), 2);
