@@ -346,13 +346,13 @@ CalibrationSummary Calibrate(const KinematicModel& model, const MeasurementSet& 
   }
 
   if (options.prior.weight > 0 && !free.empty()) {
-    const Eigen::MatrixXd gram = IdentificationGram(model, summary.start, data);
+    const Eigen::VectorXd& gram = summary.identifiability.gram_diagonal;  // at the start
     std::vector<int> columns;
     std::vector<double> scales, centre;
     for (size_t c = 0; c < free.size(); ++c) {
       if (!PriorApplies(model, free[c])) continue;
       columns.push_back(static_cast<int>(c));
-      scales.push_back(std::sqrt(options.prior.weight * std::max(0.0, gram(free[c], free[c]))));
+      scales.push_back(std::sqrt(options.prior.weight * std::max(0.0, gram(free[c]))));
       centre.push_back(summary.start(free[c]));
     }
     if (!columns.empty()) {

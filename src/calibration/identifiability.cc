@@ -147,6 +147,7 @@ IdentifiabilityReport AnalyzeIdentifiability(const KinematicModel& model,
   IdentifiabilityReport report;
   report.num_parameters = n;
   report.num_poses = data.NumPoses();
+  report.gram_diagonal = raw.diagonal();
   report.singular_values = SingularValuesOfGram(gram);
   const double s1 = report.singular_values.size() > 0 ? report.singular_values(0) : 0.0;
   for (Eigen::Index k = 0; k < report.singular_values.size(); ++k) {

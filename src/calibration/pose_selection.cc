@@ -63,6 +63,15 @@ double InformationCriterion(PoseCriterion criterion, const Eigen::MatrixXd& M, i
   return 0.0;
 }
 
+// The smallest distance between two rows of x (0 for fewer than two rows).
+double MinDistance(const Eigen::MatrixXd& x) {
+  double best = std::numeric_limits<double>::infinity();
+  for (Eigen::Index a = 0; a < x.rows(); ++a) {
+    for (Eigen::Index b = a + 1; b < x.rows(); ++b) best = std::min(best, (x.row(a) - x.row(b)).norm());
+  }
+  return std::isfinite(best) ? best : 0.0;
+}
+
 // The selection state: the pool, the information of the current set and who is in it.
 class Selector {
  public:
@@ -237,14 +246,6 @@ class Selector {
     return index;
   }
 
-  static double MinDistance(const Eigen::MatrixXd& x) {
-    double best = std::numeric_limits<double>::infinity();
-    for (Eigen::Index a = 0; a < x.rows(); ++a) {
-      for (Eigen::Index b = a + 1; b < x.rows(); ++b) best = std::min(best, (x.row(a) - x.row(b)).norm());
-    }
-    return std::isfinite(best) ? best : 0.0;
-  }
-
   void UpdateNearest(const Eigen::RowVectorXd& pose) {
     for (size_t i = 0; i < nearest_.size(); ++i) {
       nearest_[i] = std::min(nearest_[i], (joints_.row(static_cast<Eigen::Index>(i)) - pose).norm());
@@ -298,11 +299,9 @@ void PoolScaling(const KinematicModel& model, const Eigen::VectorXd& params, con
                  const IdentifiabilityOptions& options, std::vector<int>* free, Eigen::VectorXd* scale) {
   const IdentifiabilityReport report = AnalyzeIdentifiability(model, params, q, options);
   *free = report.free;
-  const Eigen::MatrixXd gram = IdentificationGram(
-      model, params, MeasurementSet::Positions(q, Eigen::MatrixXd::Zero(q.rows(), 3)));
   scale->resize(static_cast<Eigen::Index>(free->size()));
   for (size_t c = 0; c < free->size(); ++c) {
-    const double norm = std::sqrt(gram((*free)[c], (*free)[c]));
+    const double norm = std::sqrt(report.gram_diagonal((*free)[c]));
     (*scale)(static_cast<Eigen::Index>(c)) = norm > 0 ? 1.0 / norm : 0.0;
   }
 }
@@ -356,11 +355,7 @@ double PoseSetCriterion(const KinematicModel& model, const Eigen::VectorXd& para
                         const std::vector<int>& free, const Eigen::VectorXd& scale,
                         const Eigen::VectorXd& joint_scale) {
   if (criterion == PoseCriterion::kMaximin) {
-    const Eigen::MatrixXd x = q.array().rowwise() / joint_scale.transpose().array();
-    double best = std::numeric_limits<double>::infinity();
-    for (Eigen::Index a = 0; a < x.rows(); ++a)
-      for (Eigen::Index b = a + 1; b < x.rows(); ++b) best = std::min(best, (x.row(a) - x.row(b)).norm());
-    return std::isfinite(best) ? best : 0.0;
+    return MinDistance(q.array().rowwise() / joint_scale.transpose().array());
   }
   const Eigen::MatrixXd A = ScaledRows(model, params, q, free, scale);
   const Eigen::MatrixXd M = A.transpose() * A;

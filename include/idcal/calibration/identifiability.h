@@ -55,6 +55,9 @@ struct IdentifiabilityOptions {
 struct IdentifiabilityReport {
   int num_parameters = 0;
   int num_poses = 0;
+  // Diagonal of J^T J (each parameter's squared column norm, unscaled): the scale of the
+  // analysis, of the calibration prior and of pose selection.
+  Eigen::VectorXd gram_diagonal;
   // Numerical rank of the scaled Jacobian of all parameters (SVD).
   int rank = 0;
   // Singular values of the scaled Jacobian of all parameters, descending.
