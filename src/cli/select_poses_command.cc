@@ -107,17 +107,12 @@ int RunSelectPoses(const std::vector<std::string>& args, std::ostream& out) {
     throw InputError("--criterion: '" + flags.Get("criterion") + "' (valid: " +
                      JoinNames(NamesOf(PoseCriterionNames())) + ")");
   }
-  const auto integer = [&](const char* name, long long lo) {
-    const std::string text = flags.Get(name);
-    char* end = nullptr;
-    const long long v = std::strtoll(text.c_str(), &end, 10);
-    if (text.empty() || *end != '\0' || v < lo) {
-      throw InputError(std::string("--") + name + ": '" + text + "' is not an integer >= " +
-                       std::to_string(lo));
-    }
+  const auto at_least_one = [&](const char* name) {
+    const int v = flags.GetInt(name);
+    if (v < 1) throw InputError(std::string("--") + name + ": must be at least 1, got " + std::to_string(v));
     return v;
   };
-  const double noise = std::strtod(flags.Get("noise").c_str(), nullptr);
+  const double noise = flags.GetDouble("noise");
   if (!(noise > 0)) throw InputError("--noise: must be a positive number of mm");
   const std::string sampling = flags.Get("sampling");
   if (sampling != "uniform" && sampling != "lhs") {
@@ -139,10 +134,9 @@ int RunSelectPoses(const std::vector<std::string>& args, std::ostream& out) {
   if (flags.Has("candidates")) {
     candidates = ReadNumericColumns(flags.Get("candidates"), JointColumns(n));
   } else {
-    const long long count = integer("generate", 1);
+    const int count = at_least_one("generate");
     if (count > 1000000) throw InputError("--generate: at most 1000000 candidates");
-    candidates.values = Generate(robot, static_cast<int>(count), sampling,
-                                 static_cast<uint64_t>(integer("seed", 0)));
+    candidates.values = Generate(robot, count, sampling, flags.GetUnsigned("seed"));
     for (long long i = 1; i <= count; ++i) candidates.ids.push_back(i);
   }
   if (flags.Has("exclude")) {
@@ -156,7 +150,7 @@ int RunSelectPoses(const std::vector<std::string>& args, std::ostream& out) {
   if (flags.Has("keep")) keep = ReadNumericColumns(flags.Get("keep"), JointColumns(n)).values;
   PoseSelectionOptions options;
   options.criterion = criterion;
-  options.count = static_cast<int>(integer("count", 1));
+  options.count = at_least_one("count");
   options.exchange = !flags.GetSwitch("no-exchange");
   if (options.count > candidates.values.rows()) {
     throw InputError("--count: " + std::to_string(options.count) + " poses asked, only " +

@@ -55,6 +55,17 @@ Eigen::Vector3d TorqueArm(const Eigen::Vector3d& gravity, const Eigen::Vector3d&
   return kStandardGravity * 1e-3 * gravity.cross(axis);
 }
 
+// Torque [N m] about joint i (0-based) of the links beyond it and the payload of `robot`, with
+// TorqueArm w of that joint.
+double LinkTorque(const RobotGeometry& robot, const GravityFrames& f, int i, const Eigen::Vector3d& w) {
+  double tau = 0.0;
+  for (int j = i; j < robot.NumJoints(); ++j) tau += robot.links[j].mass * (f.com[j] - f.origin[i]).dot(w);
+  if (robot.payload.mass != 0.0) {
+    tau += robot.payload.mass * (f.flange * robot.payload.com - f.origin[i]).dot(w);
+  }
+  return tau;
+}
+
 std::vector<int> CheckedJoints(const ErrorTermSpec& spec, int n, std::vector<int> defaults) {
   std::vector<int> joints = spec.joints.empty() ? std::move(defaults) : spec.joints;
   std::sort(joints.begin(), joints.end());
@@ -144,7 +155,7 @@ class ComplianceTerm final : public TermBase {
     for (size_t c = 0; c < joints_.size(); ++c) {
       const int i = joints_[c] - 1;
       const Eigen::Vector3d w = TorqueArm(gravity_, f.axis[i]);
-      double tau = Torque(f, i, w);
+      double tau = LinkTorque(robot_, f, i, w);
       if (payload_ >= 0) tau += payload_mass * (payload_com - f.origin[i]).dot(w);
       dq[i] += theta[c] * tau;
       if (jacobian == nullptr) continue;
@@ -160,16 +171,6 @@ class ComplianceTerm final : public TermBase {
 
   std::unique_ptr<JointErrorTerm> Clone() const override {
     return std::make_unique<ComplianceTerm>(*this);
-  }
-
-  // Torque [N m] about joint i (0-based) of the links beyond it and the fixed payload.
-  double Torque(const GravityFrames& f, int i, const Eigen::Vector3d& w) const {
-    double tau = 0.0;
-    for (int j = i; j < n_; ++j) tau += robot_.links[j].mass * (f.com[j] - f.origin[i]).dot(w);
-    if (robot_.payload.mass != 0.0) {
-      tau += robot_.payload.mass * (f.flange * robot_.payload.com - f.origin[i]).dot(w);
-    }
-    return tau;
   }
 
  private:
@@ -478,15 +479,11 @@ Eigen::VectorXd GravityTorques(const RobotGeometry& robot, const Eigen::VectorXd
   if (!robot.HasMasses()) {
     throw InputError("gravity torques need the link masses of robot '" + robot.name + "'");
   }
-  ErrorTermSpec spec;
-  spec.kind = "compliance";
-  spec.gravity = gravity;
-  spec.joints = Range(1, robot.NumJoints());
-  const ComplianceTerm term(spec, robot);
+  if (gravity.norm() < 1e-9) throw InputError("gravity torques: gravity direction is zero");
   const GravityFrames f = FramesAt(robot, q.data());
   Eigen::VectorXd tau(robot.NumJoints());
   for (int i = 0; i < robot.NumJoints(); ++i) {
-    tau(i) = term.Torque(f, i, TorqueArm(gravity.normalized(), f.axis[i]));
+    tau(i) = LinkTorque(robot, f, i, TorqueArm(gravity.normalized(), f.axis[i]));
   }
   return tau;
 }

@@ -184,7 +184,7 @@ CompensationModel CompensationModel::Fit(const PipelineConfig& config, const Pos
   }
   config.Validate();
   CompensationModel m;
-  m.training_ = data;
+  m.SetTraining(data);
   m.pipeline_ = std::make_shared<const FittedPipeline>(FittedPipeline::Fit(config, data));
   return m;
 }
@@ -355,7 +355,7 @@ CompensationModel CompensationModel::Load(const std::string& directory) {
   }
 
   CompensationModel m;
-  m.training_ = ReadPoseCsv((fs::path(directory) / kTrainingFile).string());
+  m.SetTraining(ReadPoseCsv((fs::path(directory) / kTrainingFile).string()));
   if (m.training_.NumPoses() != training_rows) {
     throw InputError((fs::path(directory) / kTrainingFile).string(), 0, "",
                      std::to_string(m.training_.NumPoses()) + " poses, bundle.json says " +
@@ -386,14 +386,20 @@ CompensationModel CompensationModel::Load(const std::string& directory) {
   return m;
 }
 
+void CompensationModel::SetTraining(PoseDataset training) {
+  training_ = std::move(training);
+  joint_lower_ = training_.q.colwise().minCoeff().transpose();
+  joint_upper_ = training_.q.colwise().maxCoeff().transpose();
+}
+
 std::string CompensationModel::Extrapolation(const Eigen::VectorXd& q,
                                              const ExtrapolationOptions& options,
                                              const CompensationPrediction* prediction) const {
   std::string out;
   const auto add = [&](const std::string& what) { out += (out.empty() ? "" : "; ") + what; };
   char buffer[160];
-  for (Eigen::Index j = 0; j < q.size() && j < training_.q.cols(); ++j) {
-    const double lo = training_.q.col(j).minCoeff(), hi = training_.q.col(j).maxCoeff();
+  for (Eigen::Index j = 0; j < q.size() && j < joint_upper_.size(); ++j) {
+    const double lo = joint_lower_(j), hi = joint_upper_(j);
     if (q(j) > hi + options.joint_margin) {
       std::snprintf(buffer, sizeof(buffer), "q%d %.4g > %.4g + %.4g", static_cast<int>(j + 1), q(j),
                     hi, options.joint_margin);

@@ -165,15 +165,18 @@ void CheckPoseErrors(const PipelineConfig& config, const PoseDataset& train,
   }
 }
 
-// Robust z-scores of the residual norms of tool point 1: (r - median) / (1.4826 MAD).
-Eigen::VectorXd RobustZ(const Eigen::VectorXd& r) {
-  std::vector<double> v(r.data(), r.data() + r.size());
-  const double median = Median(v);
-  for (double& x : v) x = std::abs(x - median);
-  const double scale = 1.4826 * Median(v);
-  return scale > 0 ? Eigen::VectorXd((r.array() - median) / scale)
-                   : Eigen::VectorXd::Zero(r.size());
-}
+// The median and robust scale (1.4826 MAD) of residual norms; Z(r) = (r - median) / scale, 0
+// when the scale is 0.
+struct RobustScale {
+  explicit RobustScale(const Eigen::VectorXd& r) {
+    std::vector<double> v(r.data(), r.data() + r.size());
+    median = Median(v);
+    for (double& x : v) x = std::abs(x - median);
+    scale = 1.4826 * Median(v);
+  }
+  double Z(double r) const { return scale > 0 ? (r - median) / scale : 0.0; }
+  double median = 0, scale = 0;
+};
 
 }  // namespace
 
@@ -276,6 +279,7 @@ GeometricStage GeometricStage::Fit(const PipelineConfig& config, const PoseDatas
     // Outliers: reported always; with reject_outliers, dropped and refitted until none is left.
     std::vector<int> kept(static_cast<size_t>(base_train.NumPoses()));
     for (int i = 0; i < base_train.NumPoses(); ++i) kept[i] = i;
+    std::vector<bool> dropped(kept.size(), false);
     const auto residuals = [&](const Eigen::VectorXd& params) {
       return Eigen::VectorXd(
           (model->Positions(params, base_train.q) - base_train.measured).rowwise().norm());
@@ -283,13 +287,14 @@ GeometricStage GeometricStage::Fit(const PipelineConfig& config, const PoseDatas
     const double reject = geometry.reject_outliers;
     for (int round = 0; reject > 0 && round < 10; ++round) {
       const Eigen::VectorXd r = residuals(summary->parameters);
-      const Eigen::VectorXd z = RobustZ(r(kept));
+      const RobustScale robust(r(kept));
       std::vector<int> next;
-      for (size_t k = 0; k < kept.size(); ++k) {
-        if (z(static_cast<Eigen::Index>(k)) > reject) {
-          stage.rejected_.push_back(base_train.ids[kept[k]]);
+      for (int i : kept) {
+        if (robust.Z(r(i)) > reject) {
+          dropped[i] = true;
+          stage.rejected_.push_back(base_train.ids[i]);
         } else {
-          next.push_back(kept[k]);
+          next.push_back(i);
         }
       }
       if (next.size() == kept.size()) break;
@@ -306,20 +311,14 @@ GeometricStage GeometricStage::Fit(const PipelineConfig& config, const PoseDatas
                                  summary->message);
       }
     }
-    const Eigen::VectorXd r = residuals(summary->parameters);
     // The scale of the kept poses judges every pose, the rejected ones included.
-    std::vector<double> kept_r(kept.size());
-    for (size_t k = 0; k < kept.size(); ++k) kept_r[k] = r(kept[k]);
-    const double median = Median(kept_r);
-    for (double& x : kept_r) x = std::abs(x - median);
-    const double scale = 1.4826 * Median(kept_r);
+    const Eigen::VectorXd r = residuals(summary->parameters);
+    const RobustScale robust(r(kept));
     for (int i = 0; i < base_train.NumPoses(); ++i) {
-      const double z = scale > 0 ? (r(i) - median) / scale : 0.0;
-      const bool rejected = std::find(stage.rejected_.begin(), stage.rejected_.end(),
-                                      base_train.ids[i]) != stage.rejected_.end();
-      if (z > geometry.outlier_threshold || rejected) {
+      const double z = robust.Z(r(i));
+      if (z > geometry.outlier_threshold || dropped[i]) {
         const int line = i < static_cast<int>(train.lines.size()) ? train.lines[i] : 0;
-        stage.outliers_.push_back({base_train.ids[i], line, r(i), z, rejected});
+        stage.outliers_.push_back({base_train.ids[i], line, r(i), z, dropped[i]});
       }
     }
     std::sort(stage.outliers_.begin(), stage.outliers_.end(),

@@ -118,8 +118,12 @@ class CompensationModel {
   // The poses of joint vectors q (no measurements), as the pipeline's Predict takes them.
   PoseDataset JointPoses(const Eigen::MatrixXd& q) const;
 
+  // The training poses and each joint's range over them (Extrapolation).
+  void SetTraining(PoseDataset training);
+
   std::shared_ptr<const FittedPipeline> pipeline_;
   PoseDataset training_;
+  Eigen::VectorXd joint_lower_, joint_upper_;
 };
 
 }  // namespace idcal
