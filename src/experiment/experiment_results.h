@@ -97,6 +97,18 @@ struct ExperimentResults {
 const VariantResult* FindVariant(const ExperimentResults& results, const std::string& model,
                                  const std::string& learner, const std::string& variant);
 
+// How often the splits' term selections chose each (terms, prior weight), ordered by
+// "terms | prior w" (terms as TermsLabel); and each split's inner-CV error of its choice.
+struct SelectionChoice {
+  std::string terms;
+  double prior_weight = 0;
+  int count = 0;
+};
+std::vector<SelectionChoice> SelectionChoices(const ModelResult& m);
+std::vector<double> SelectionInnerCv(const ModelResult& m);
+// "terms | prior w".
+std::string SelectionKey(const std::string& terms, double prior_weight);
+
 // selection.csv: every evaluation of every split's term selection (empty without selection).
 std::string SelectionCsv(const ExperimentResults& results);
 

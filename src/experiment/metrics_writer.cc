@@ -67,8 +67,6 @@ JsonValue SelectionJson(const ModelResult& m) {
   full.Set("cv_mean_mm", m.full_selection->cv_mean_mm);
   out.Set("all_training_rows", full);
   JsonValue splits = JsonValue::Array();
-  std::vector<double> inner, outer;
-  std::map<std::string, int> counts;
   for (size_t s = 0; s < m.selections.size(); ++s) {
     const TermSelectionResult& sel = *m.selections[s];
     JsonValue entry = JsonValue::Object();
@@ -78,15 +76,15 @@ JsonValue SelectionJson(const ModelResult& m) {
     entry.Set("cv_mean_mm", sel.cv_mean_mm);
     entry.Set("test_mean_mm", m.held_out[s].mean_mm);
     splits.Push(entry);
-    inner.push_back(sel.cv_mean_mm);
-    outer.push_back(m.held_out[s].mean_mm);
-    ++counts[TermsLabel(sel.terms) + " | prior " + ParamValueToString(ParamValue(sel.prior_weight))];
   }
   out.Set("splits", splits);
   JsonValue chosen = JsonValue::Object();
-  for (const auto& c : counts) chosen.Set(c.first.empty() ? "(none)" : c.first, c.second);
+  for (const SelectionChoice& c : SelectionChoices(m)) {
+    chosen.Set(SelectionKey(c.terms, c.prior_weight), c.count);
+  }
   out.Set("chosen", chosen);
-  const MeanStd in = Summarize(inner), held = Summarize(outer);
+  const MeanStd in = Summarize(SelectionInnerCv(m));
+  const MeanStd held = Summarize(Field(m.held_out, &ErrorStats::mean_mm));
   out.Set("inner_cv_mean_mm", in.mean);
   out.Set("nested_test_mean_mm", held.mean);
   out.Set("inner_cv_optimism_mm", held.mean - in.mean);

@@ -60,6 +60,13 @@ Eigen::MatrixXd PerAxisErrors(const ProtocolResult& r) {
   return out / static_cast<double>(std::max<size_t>(1, r.splits.size()));
 }
 
+// "diffusion.mu=0.98, diffusion.samples=55": the settings of an ablation cell.
+std::string SettingsLabel(const AblationResult& cell) {
+  std::string out;
+  for (const ConfigOverride& o : cell.settings) out += (out.empty() ? "" : ", ") + o.path + "=" + o.value;
+  return out;
+}
+
 const VariantResult* FirstVariant(const ExperimentResults& results, const std::string& variant) {
   for (const VariantResult& v : results.variants) {
     if (v.variant == variant) return &v;
@@ -192,10 +199,7 @@ ResultTable AblationTable(const ExperimentResults& results, bool relative) {
     table.AddTextColumn("settings");
     table.AddNumberColumn(relative ? "MSE change" : "MSE", relative ? "%" : "mm²", BestMode::kMin);
     for (const AblationResult& cell : results.ablation) {
-      std::string settings;
-      for (const ConfigOverride& o : cell.settings) {
-        settings += (settings.empty() ? "" : ", ") + o.path + "=" + o.value;
-      }
+      const std::string settings = SettingsLabel(cell);
       table.AddRow({TableCell::Text(settings), cell_value(cell)});
     }
   }
@@ -214,10 +218,7 @@ ResultTable AblationErrorTable(const ExperimentResults& results) {
   table.AddNumberColumn("compensated mean", "mm", BestMode::kMin);
   table.AddNumberColumn("compensated max", "mm", BestMode::kMin);
   for (const AblationResult& cell : results.ablation) {
-    std::string settings;
-    for (const ConfigOverride& o : cell.settings) {
-      settings += (settings.empty() ? "" : ", ") + o.path + "=" + o.value;
-    }
+    const std::string settings = SettingsLabel(cell);
     table.AddRow({TableCell::Text(settings), Stat(cell.result, "geometric_mean_mm", 3),
                   Stat(cell.result, "geometric_max_mm", 3),
                   Stat(cell.result, "compensated_mean_mm", 3),
@@ -283,29 +284,26 @@ ResultTable SelectionTable(const ExperimentResults& results) {
   table.AddNumberColumn("non-nested test", "mm");
   for (const ModelResult& m : results.models) {
     if (m.full_selection == nullptr) continue;
-    std::map<std::string, int> counts;
-    std::vector<double> inner, outer, fixed;
-    for (size_t s = 0; s < m.selections.size(); ++s) {
-      const TermSelectionResult& sel = *m.selections[s];
-      const std::string label = TermsLabel(sel.terms);
-      ++counts[(label.empty() ? "none" : label) + ", prior " +
-               ParamValueToString(ParamValue(sel.prior_weight))];
-      inner.push_back(sel.cv_mean_mm);
-      outer.push_back(m.held_out[s].mean_mm);
-    }
+    const auto label = [](const std::string& terms, double prior_weight) {
+      return (terms.empty() ? "none" : terms) + ", prior " +
+             ParamValueToString(ParamValue(prior_weight));
+    };
+    std::vector<double> outer, fixed;
+    for (const ErrorStats& e : m.held_out) outer.push_back(e.mean_mm);
     for (const ErrorStats& e : m.non_nested_held_out) fixed.push_back(e.mean_mm);
     std::vector<std::pair<int, std::string>> ranked;
-    for (const auto& c : counts) ranked.push_back({-c.second, c.first});
+    for (const SelectionChoice& c : SelectionChoices(m)) {
+      ranked.push_back({-c.count, label(c.terms, c.prior_weight)});
+    }
     std::sort(ranked.begin(), ranked.end());
     std::string chosen;
     for (const auto& r : ranked) {
       chosen += (chosen.empty() ? "" : "; ") + r.second + " (" + std::to_string(-r.first) + ")";
     }
-    const std::string all = TermsLabel(m.full_selection->terms);
     table.AddRow({TableCell::Text(m.model),
-                  TableCell::Text((all.empty() ? "none" : all) + ", prior " +
-                                  ParamValueToString(ParamValue(m.full_selection->prior_weight))),
-                  TableCell::Text(chosen), MeanStdCell(inner), MeanStdCell(outer),
+                  TableCell::Text(label(TermsLabel(m.full_selection->terms),
+                                        m.full_selection->prior_weight)),
+                  TableCell::Text(chosen), MeanStdCell(SelectionInnerCv(m)), MeanStdCell(outer),
                   MeanStdCell(fixed)});
   }
   table.set_footnote("inner CV: the selection's own CV error of its choice (the minimum over "
@@ -331,10 +329,7 @@ ResultTable AblationPairedTable(const ExperimentResults& results) {
   table.AddNumberColumn("compensated max", "mm", BestMode::kMin);
   const ProtocolResult& first = results.ablation.front().result;
   for (const AblationResult& cell : results.ablation) {
-    std::string settings;
-    for (const ConfigOverride& o : cell.settings) {
-      settings += (settings.empty() ? "" : ", ") + o.path + "=" + o.value;
-    }
+    const std::string settings = SettingsLabel(cell);
     const PairedComparison g = CompareProtocols(cell.result, first, "geometric_mean_mm");
     const PairedComparison c = CompareProtocols(cell.result, first, "compensated_mean_mm");
     table.AddRow({TableCell::Text(settings), Stat(cell.result, "geometric_mean_mm", 3),

@@ -28,6 +28,30 @@ std::string ExperimentResults::Label(const VariantResult& v) const {
   return MultipleModels() ? v.model + " " + v.learner : v.learner;
 }
 
+std::string SelectionKey(const std::string& terms, double prior_weight) {
+  return terms + " | prior " + ParamValueToString(ParamValue(prior_weight));
+}
+
+std::vector<SelectionChoice> SelectionChoices(const ModelResult& m) {
+  std::map<std::string, SelectionChoice> by_key;
+  for (const auto& sel : m.selections) {
+    const std::string terms = TermsLabel(sel->terms);
+    SelectionChoice& choice = by_key[SelectionKey(terms, sel->prior_weight)];
+    choice.terms = terms;
+    choice.prior_weight = sel->prior_weight;
+    ++choice.count;
+  }
+  std::vector<SelectionChoice> out;
+  for (const auto& entry : by_key) out.push_back(entry.second);
+  return out;
+}
+
+std::vector<double> SelectionInnerCv(const ModelResult& m) {
+  std::vector<double> out;
+  for (const auto& sel : m.selections) out.push_back(sel->cv_mean_mm);
+  return out;
+}
+
 const VariantResult* FindVariant(const ExperimentResults& results, const std::string& model,
                                  const std::string& learner, const std::string& variant) {
   for (const VariantResult& v : results.variants) {

@@ -23,10 +23,7 @@ namespace {
 namespace fs = std::filesystem;
 using testing_util::kSeriesA;
 using testing_util::kSeriesD;
-using testing_util::kUr10Data;
 const std::string& kDialect = testing_util::kLandgrafDialect;
-const std::string& kRoot = testing_util::kSourceDir;
-const std::string& kSource = testing_util::kSourceDir;
 
 
 class ImportCommandTest : public testing_util::CliTestBase {
