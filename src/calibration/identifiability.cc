@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 
@@ -77,6 +78,72 @@ Eigen::VectorXd SingularValuesOfGram(const Eigen::MatrixXd& gram) {
     s(k) = std::sqrt(std::max(0.0, lambda(lambda.size() - 1 - k)));
   }
   return s;
+}
+
+// The greedy rule's test  lambda_min(G[kept + c]) > floor2  without an eigendecomposition per
+// candidate: the kept block already passed, so G[kept] - floor2 I is positive definite and the
+// bordered matrix minus floor2 I is positive definite exactly when its Schur complement
+//   g_cc - floor2 - b^T (G[kept] - floor2 I)^-1 b,   b = G[kept, c],
+// is positive (Haynsworth inertia additivity). L, the Cholesky factor of G[kept] - floor2 I, grows
+// by one row per kept column: O(k^2) per candidate instead of O(k^3). Where the complement is
+// within round-off of zero the eigenvalue decides, as it always did, and L is refactorised; if
+// that fails (the kept block only just passed) every later candidate takes the eigenvalue path.
+void GreedyIndependentColumns(const Eigen::MatrixXd& gram, double floor2,
+                              const std::vector<int>& priority, const std::vector<bool>& forced,
+                              const Eigen::VectorXd& scale, std::vector<bool>* is_free) {
+  const int n = static_cast<int>(gram.rows());
+  std::vector<int> kept;
+  Eigen::MatrixXd L = Eigen::MatrixXd::Zero(n, n);
+  bool eigen_only = false;
+  const auto submatrix = [&](const std::vector<int>& cols) {
+    Eigen::MatrixXd sub(cols.size(), cols.size());
+    for (size_t r = 0; r < cols.size(); ++r) {
+      for (size_t c = 0; c < cols.size(); ++c) sub(r, c) = gram(cols[r], cols[c]);
+    }
+    return sub;
+  };
+  Eigen::VectorXd w(n);
+  for (int index : priority) {
+    if (forced[index] || scale(index) == 0) continue;
+    const int k = static_cast<int>(kept.size());
+    bool keep = false, decided = false;
+    double complement = 0;
+    if (!eigen_only) {
+      double norm2 = 0;
+      for (int r = 0; r < k; ++r) {
+        double v = gram(kept[r], index);
+        for (int c = 0; c < r; ++c) v -= L(r, c) * w(c);
+        w(r) = v / L(r, r);
+        norm2 += w(r) * w(r);
+      }
+      complement = gram(index, index) - floor2 - norm2;
+      // Round-off of the complement grows with |w|^2 (a nearly singular kept block).
+      if (std::abs(complement) > 1e-9 * (1.0 + norm2)) {
+        keep = complement > 0;
+        decided = true;
+      }
+    }
+    std::vector<int> trial = kept;
+    trial.push_back(index);
+    if (!decided) keep = SmallestEigenvalue(submatrix(trial)) > floor2;
+    if (!keep) continue;
+    kept = std::move(trial);
+    (*is_free)[index] = true;
+    if (eigen_only) continue;
+    if (decided) {
+      for (int c = 0; c < k; ++c) L(k, c) = w(c);
+      L(k, k) = std::sqrt(complement);
+    } else {
+      const Eigen::MatrixXd shifted =
+          submatrix(kept) - floor2 * Eigen::MatrixXd::Identity(k + 1, k + 1);
+      const Eigen::LLT<Eigen::MatrixXd> llt(shifted);
+      if (llt.info() != Eigen::Success) {
+        eigen_only = true;
+      } else {
+        L.topLeftCorner(k + 1, k + 1) = llt.matrixL();
+      }
+    }
+  }
 }
 
 }  // namespace
@@ -159,21 +226,9 @@ IdentifiabilityReport AnalyzeIdentifiability(const KinematicModel& model,
   // Squared singular values are the eigenvalues of the Gram matrix, exact enough for relative
   // tolerances well above sqrt(machine epsilon).
   const double floor = options.rank_tolerance * s1;
-  std::vector<int> kept;
   std::vector<bool> is_free(n, false);
-  for (int index : model.IdentificationPriority()) {
-    if (forced[index] || scale(index) == 0) continue;
-    std::vector<int> trial = kept;
-    trial.push_back(index);
-    Eigen::MatrixXd sub(trial.size(), trial.size());
-    for (size_t r = 0; r < trial.size(); ++r) {
-      for (size_t c = 0; c < trial.size(); ++c) sub(r, c) = gram(trial[r], trial[c]);
-    }
-    if (SmallestEigenvalue(sub) > floor * floor) {
-      kept = std::move(trial);
-      is_free[index] = true;
-    }
-  }
+  GreedyIndependentColumns(gram, floor * floor, model.IdentificationPriority(), forced, scale,
+                           &is_free);
   for (int k = 0; k < n; ++k) (is_free[k] ? report.free : report.fixed).push_back(k);
 
   const int f = static_cast<int>(report.free.size());

@@ -20,8 +20,10 @@
 #ifndef IDCAL_SRC_KINEMATICS_CHAIN_MODEL_H_
 #define IDCAL_SRC_KINEMATICS_CHAIN_MODEL_H_
 
+#include <cstring>
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -58,7 +60,10 @@ struct FrameBuilder {
   void Rot(int axis, const T& angle, int /*param*/ = -1) {
     using std::cos;
     using std::sin;
-    const T c = cos(angle), s = sin(angle);
+    RotCosSin(axis, cos(angle), sin(angle));
+  }
+  // The same with c = cos(angle), s = sin(angle) given.
+  void RotCosSin(int axis, const T& c, const T& s) {
     const int a = (axis + 1) % 3, b = (axis + 2) % 3;
     const Vec3<T> ca = x.R.col(a), cb = x.R.col(b);
     x.R.col(a) = c * ca + s * cb;
@@ -66,6 +71,55 @@ struct FrameBuilder {
   }
   // x = x * Trans_axis(length).
   void Trans(int axis, const T& length, int /*param*/ = -1) { x.t += x.R.col(axis) * length; }
+};
+
+// cos and sin of the angles of the last evaluation, by parameter column: within one solver
+// evaluation every pose shares the link and base angles, so only the joint rotations (whose angle
+// changes with the pose) pay for a sincos. A hit needs the same bits, so the result is the one
+// std::cos/std::sin would give.
+class TrigCache {
+ public:
+  void CosSin(int column, double angle, double* c, double* s) {
+    if (static_cast<size_t>(column) >= entries_.size()) entries_.resize(column + 1);
+    Entry& e = entries_[column];
+    if (!e.valid || std::memcmp(&e.angle, &angle, sizeof angle) != 0) {
+      e.angle = angle;
+      e.c = std::cos(angle);
+      e.s = std::sin(angle);
+      e.valid = true;
+    }
+    *c = e.c;
+    *s = e.s;
+  }
+  static TrigCache& ThreadLocal() {
+    thread_local TrigCache cache;
+    return cache;
+  }
+
+ private:
+  struct Entry {
+    double angle = 0, c = 1, s = 0;
+    bool valid = false;
+  };
+  std::vector<Entry> entries_;
+};
+
+// A FrameBuilder<double> whose parameter rotations go through the thread's TrigCache; `offset`
+// is the column of the current link's first parameter (0 for the base operations).
+struct CachedFrameBuilder {
+  FrameBuilder<double> builder;
+  TrigCache* cache = &TrigCache::ThreadLocal();
+  int offset = 0;
+  void Rot(int axis, double angle, int param) {
+    if (param < 0) {
+      builder.Rot(axis, angle);
+      return;
+    }
+    double c, s;
+    cache->CosSin(offset + param, angle, &c, &s);
+    builder.RotCosSin(axis, c, s);
+  }
+  void Trans(int axis, double length, int /*param*/) { builder.Trans(axis, length); }
 };
 
 // The base correction Trans(tx, ty, tz) Rz(rz) Ry(ry) Rx(rx) of params[0 .. 5] as elementary
@@ -218,7 +272,15 @@ class ChainModel : public ChainModelBase {
   // F(q) = Base * L_1(q_1) * ... * L_n(q_n).
   template <typename T>
   Rigid<T> FrameT(const T* p, const double* q) const {
-    if constexpr (Derived::kElementary) {
+    if constexpr (Derived::kElementary && std::is_same_v<T, double>) {
+      CachedFrameBuilder builder;
+      BaseOps(p, &builder);
+      for (int i = 0; i < NumJoints(); ++i) {
+        builder.offset = static_cast<int>(Link(p, i) - p);
+        Self().LinkOps(i, Link(p, i), q[i], &builder);
+      }
+      return builder.builder.x;
+    } else if constexpr (Derived::kElementary) {
       FrameBuilder<T> builder;
       BaseOps(p, &builder);
       for (int i = 0; i < NumJoints(); ++i) Self().LinkOps(i, Link(p, i), T(q[i]), &builder);
@@ -242,16 +304,19 @@ class ChainModel : public ChainModelBase {
       bool rotation;
       Eigen::Vector3d axis, origin;
     };
-    FrameBuilder<double> builder;
+    CachedFrameBuilder frame;
     std::vector<Entry> entries;
-    int offset = 0;  // index in params of the current link's first parameter
     void Rot(int axis, double angle, int param) {
-      if (param >= 0) entries.push_back({offset + param, true, builder.x.R.col(axis), builder.x.t});
-      builder.Rot(axis, angle);
+      if (param >= 0) {
+        entries.push_back({frame.offset + param, true, frame.builder.x.R.col(axis), frame.builder.x.t});
+      }
+      frame.Rot(axis, angle, param);
     }
     void Trans(int axis, double length, int param) {
-      if (param >= 0) entries.push_back({offset + param, false, builder.x.R.col(axis), builder.x.t});
-      builder.Trans(axis, length);
+      if (param >= 0) {
+        entries.push_back({frame.offset + param, false, frame.builder.x.R.col(axis), frame.builder.x.t});
+      }
+      frame.Trans(axis, length, param);
     }
   };
 
@@ -303,8 +368,8 @@ void ChainModel<Derived>::EvaluateImpl(const double* p, const PoseObservation& o
   // their world axes; a general model keeps the frames before and after each link.
   thread_local AxisRecorder recorder;  // reused: no allocation per residual
   recorder.entries.clear();
-  recorder.builder = FrameBuilder<double>();
-  recorder.offset = 0;
+  recorder.frame.builder = FrameBuilder<double>();
+  recorder.frame.offset = 0;
   BaseOps(p, &recorder);
   std::vector<Rigid<double>> before, links;
   if constexpr (!Derived::kElementary) {
@@ -312,16 +377,16 @@ void ChainModel<Derived>::EvaluateImpl(const double* p, const PoseObservation& o
     links.resize(n);
   }
   for (int i = 0; i < n; ++i) {
-    recorder.offset = static_cast<int>(Link(p, i) - p);
+    recorder.frame.offset = static_cast<int>(Link(p, i) - p);
     if constexpr (Derived::kElementary) {
       Self().LinkOps(i, Link(p, i), q[i], &recorder);
     } else {
-      before[i] = recorder.builder.x;
+      before[i] = recorder.frame.builder.x;
       links[i] = Self().LinkT(i, Link(p, i), q[i]);
-      recorder.builder.x = recorder.builder.x * links[i];
+      recorder.frame.builder.x = recorder.frame.builder.x * links[i];
     }
   }
-  const Rigid<double> frame = recorder.builder.x;
+  const Rigid<double> frame = recorder.frame.builder.x;
   thread_local std::vector<Eigen::Vector3d> x;
   x.resize(num_points);
   for (int k = 0; k < num_points; ++k) {

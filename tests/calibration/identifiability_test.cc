@@ -1,6 +1,9 @@
 #include "idcal/calibration/identifiability.h"
 
 #include <algorithm>
+#include <cmath>
+
+#include <Eigen/Eigenvalues>
 
 #include <gtest/gtest.h>
 
@@ -57,6 +60,62 @@ TEST(Identifiability, DhLacksTheParallelAxisParameters) {
     kept_d += std::count(report.free.begin(), report.free.end(), k);
   }
   EXPECT_EQ(kept_d, 1);
+}
+
+// The greedy rule by its definition: one eigendecomposition per candidate (what
+// AnalyzeIdentifiability did before it tested Schur complements of a growing Cholesky factor).
+std::vector<int> FreeByEigenvalues(const KinematicModel& model, const Eigen::VectorXd& params,
+                                   const MeasurementSet& data, const IdentifiabilityOptions& options) {
+  const Eigen::MatrixXd raw = IdentificationGram(model, params, data);
+  const Eigen::VectorXd norms = raw.diagonal().cwiseMax(0.0).cwiseSqrt();
+  const int n = model.NumParameters();
+  Eigen::VectorXd scale(n);
+  for (int c = 0; c < n; ++c) {
+    scale(c) = norms(c) > options.zero_column_tolerance * norms.maxCoeff() ? 1.0 / norms(c) : 0.0;
+  }
+  const Eigen::MatrixXd gram = scale.asDiagonal() * raw * scale.asDiagonal();
+  const double s1 = std::sqrt(std::max(
+      0.0, Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(gram, Eigen::EigenvaluesOnly).eigenvalues()(n - 1)));
+  const double floor = options.rank_tolerance * s1;
+  std::vector<int> kept;
+  for (int index : model.IdentificationPriority()) {
+    if (scale(index) == 0) continue;
+    std::vector<int> trial = kept;
+    trial.push_back(index);
+    Eigen::MatrixXd sub(trial.size(), trial.size());
+    for (size_t r = 0; r < trial.size(); ++r) {
+      for (size_t c = 0; c < trial.size(); ++c) sub(r, c) = gram(trial[r], trial[c]);
+    }
+    const double lambda =
+        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(sub, Eigen::EigenvaluesOnly).eigenvalues()(0);
+    if (lambda > floor * floor) kept = trial;
+  }
+  std::sort(kept.begin(), kept.end());
+  return kept;
+}
+
+TEST(Identifiability, GreedyChoiceEqualsTheEigenvalueRule) {
+  const PoseDataset data = Ur10Data();
+  int cases = 0, rank_deficient = 0;
+  for (const std::string name : {"dh", "mdh", "poe", "cpc", "mcpc"}) {
+    const auto model = CreateKinematicModel(name, Ur10Geometry());
+    for (int poses : {1, 2, 3, 5, 8, 13, 20, 60}) {
+      for (double tolerance : {1e-2, 1e-4, 1e-6}) {
+        IdentifiabilityOptions options;
+        options.rank_tolerance = tolerance;
+        const MeasurementSet set =
+            MeasurementSet::Positions(data.q.topRows(poses), data.measured.topRows(poses));
+        const IdentifiabilityReport report =
+            AnalyzeIdentifiability(*model, model->NominalParameters(), set, options);
+        EXPECT_EQ(report.free, FreeByEigenvalues(*model, model->NominalParameters(), set, options))
+            << name << ", " << poses << " poses, rank tolerance " << tolerance;
+        rank_deficient += static_cast<int>(report.free.size()) < 27;
+        ++cases;
+      }
+    }
+  }
+  EXPECT_EQ(cases, 120);
+  EXPECT_GT(rank_deficient, 40);  // the comparison covers many rejections, not only full rank
 }
 
 TEST(Identifiability, FewPosesLowerTheRank) {
