@@ -110,6 +110,12 @@ void CalibratorOptions::DeclareFields(FieldVisitor* v) {
   v->Visit(Field("parameter_tolerance", "Ceres: stop when the relative step is below")
                .Min(0).Below(1),
            &parameter_tolerance);
+  v->Visit(Field("roundoff_rejections",
+                 "stop after this many consecutive steps rejected with |cost change| <= 1e-12 "
+                 "cost (the round-off of the cost; the parameters stay at the last accepted "
+                 "step); 0 = only the tolerances")
+               .Range(0, 1000),
+           &roundoff_rejections);
   v->Visit(Field("solver_threads", "threads Ceres uses for one calibration").Range(1, 256),
            &num_threads);
   v->Visit(Field("covariance", "standard deviations of the identified parameters "
@@ -154,6 +160,27 @@ std::unique_ptr<ceres::LossFunction> MakeLoss(const LossOptions& loss) {
 double SecondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
+
+// Ends the solve once `limit` consecutive steps were rejected with a cost change at the
+// round-off of the cost (CalibratorOptions::roundoff_rejections).
+class RoundoffStop final : public ceres::IterationCallback {
+ public:
+  explicit RoundoffStop(int limit) : limit_(limit) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
+    if (s.iteration == 0) return ceres::SOLVER_CONTINUE;
+    const bool roundoff = !s.step_is_successful && std::abs(s.cost_change) <= 1e-12 * s.cost;
+    run_ = roundoff ? run_ + 1 : 0;
+    if (run_ < limit_) return ceres::SOLVER_CONTINUE;
+    stopped_ = true;
+    return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
+  }
+  bool stopped() const { return stopped_; }
+
+ private:
+  int limit_;
+  int run_ = 0;
+  bool stopped_ = false;
+};
 
 }  // namespace
 
@@ -380,14 +407,21 @@ CalibrationSummary Calibrate(const KinematicModel& model, const MeasurementSet& 
   solver_options.num_threads = options.num_threads;
   solver_options.logging_type = ceres::SILENT;
   solver_options.minimizer_progress_to_stdout = false;
+  RoundoffStop roundoff_stop(options.roundoff_rejections);
+  if (options.roundoff_rejections > 0) solver_options.callbacks.push_back(&roundoff_stop);
   if (!solver_options.IsValid(&error)) throw std::invalid_argument("Ceres: " + error);
 
   ceres::Solver::Summary ceres_summary;
   if (!free.empty()) ceres::Solve(solver_options, &problem, &ceres_summary);
   for (size_t c = 0; c < free.size(); ++c) summary.parameters(free[c]) = free_values(c);
   summary.usable = (free.empty() || ceres_summary.IsSolutionUsable()) && summary.parameters.allFinite();
-  summary.converged = ceres_summary.termination_type == ceres::CONVERGENCE;
-  summary.message = free.empty() ? "no free parameter" : ceres_summary.message;
+  summary.converged = ceres_summary.termination_type == ceres::CONVERGENCE || roundoff_stop.stopped();
+  summary.message = free.empty()            ? "no free parameter"
+                    : roundoff_stop.stopped() ? "Round-off convergence: " +
+                                                   std::to_string(options.roundoff_rejections) +
+                                                   " consecutive steps rejected with |cost change| "
+                                                   "<= 1e-12 cost"
+                                             : ceres_summary.message;
   summary.iterations = std::max(0, static_cast<int>(ceres_summary.iterations.size()) - 1);
   summary.initial_cost = ceres_summary.initial_cost;
   summary.final_cost = ceres_summary.final_cost;

@@ -243,6 +243,31 @@ TEST(Calibrator, Ur10DataReachTheReferenceResidual) {
   }
 }
 
+// The round-off stop ends the trust-region shrinking that follows convergence; on the shipped
+// poses no step after the stop would have been accepted, so the parameters are bit-identical to
+// the run on Ceres' tolerances alone, in fewer iterations.
+TEST(Calibrator, RoundoffStopKeepsTheResultAndSavesIterations) {
+  const PoseDataset data =
+      ReadPoseCsv(std::string(IDCAL_SOURCE_DIR) + "/data/ur10/ur10_laser_tracker.csv");
+  int saved = 0;
+  for (const std::string& name : KinematicModelNames()) {
+    const auto model = CreateKinematicModel(name, Ur10Geometry());
+    CalibratorOptions tolerances_only;
+    tolerances_only.roundoff_rejections = 0;
+    const CalibrationSummary reference = Calibrate(*model, data.q, data.measured, tolerances_only);
+    const CalibrationSummary stopped = Calibrate(*model, data.q, data.measured, CalibratorOptions());
+    ASSERT_TRUE(stopped.converged) << name << ": " << stopped.message;
+    EXPECT_EQ(stopped.parameters, reference.parameters) << name;
+    EXPECT_EQ(stopped.final_cost, reference.final_cost) << name;
+    EXPECT_LE(stopped.iterations, reference.iterations) << name;
+    saved += reference.iterations - stopped.iterations;
+    if (stopped.iterations < reference.iterations) {
+      EXPECT_NE(stopped.message.find("Round-off convergence"), std::string::npos) << stopped.message;
+    }
+  }
+  EXPECT_GE(saved, 3);  // MCPC alone: 12 -> 9
+}
+
 TEST(Calibrator, LossSpecsParse) {
   EXPECT_EQ(ParseLossSpec("none").kind, LossKind::kNone);
   const LossOptions huber = ParseLossSpec("huber:0.5");

@@ -68,6 +68,11 @@ struct CalibratorOptions {
   double function_tolerance = 1e-14;
   double gradient_tolerance = 1e-14;
   double parameter_tolerance = 1e-12;
+  // Stop (converged) after this many consecutive steps rejected with |cost change| <= 1e-12 cost,
+  // i.e. below the round-off of evaluating the cost: shrinking the trust region further cannot
+  // find a measurable decrease. Rejected steps leave the parameters alone, so the result is that
+  // of running on unless a later step is accepted at round-off level. 0 = Ceres' tolerances only.
+  int roundoff_rejections = 2;
   int num_threads = 1;
   // Standard deviations of the identified parameters at the solution.
   bool compute_covariance = true;
