@@ -75,6 +75,7 @@ void BM_RegisterSeriesA(benchmark::State& state) {
   for (auto _ : state) {
     const Registration r = RegisterNominal(Ur10Geometry(), data, MeasurementOptions());
     benchmark::DoNotOptimize(r.mean_mm);
+    state.counters["iterations"] = r.iterations;
   }
 }
 

@@ -253,7 +253,8 @@ Registration RegisterChain(const KinematicModel& model, const Eigen::VectorXd& p
       functor->rotation_weight = set.rotation_weights(i);
     }
     if (set.point_weights.size() != 0) functor->point_weight = set.point_weights(i);
-    auto* cost = new ceres::DynamicAutoDiffCostFunction<PoseResidual, 8>(functor);
+    // Stride 16: the 9 to 15 derivatives (frame, tool points, tool rotation) in one pass.
+    auto* cost = new ceres::DynamicAutoDiffCostFunction<PoseResidual, 16>(functor);
     cost->AddParameterBlock(6);
     cost->AddParameterBlock(3 * layout.points);
     std::vector<double*> blocks = {frame_block, tools.data()};
