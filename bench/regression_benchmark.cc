@@ -37,13 +37,13 @@ const TrainingSets& Sets() {
 }
 
 // Fit of one learner with default parameters on 3 axes; range(0) = 42 or 107 rows.
-void BM_Fit(benchmark::State& state, const std::string& name) {
+void BM_Fit(benchmark::State& state, const std::string& name, const ParamMap& params = {}) {
   const TrainingSets& sets = Sets();
   const bool enhanced = state.range(0) == 107;
   const Eigen::MatrixXd& X = enhanced ? sets.X107 : sets.X42;
   const Eigen::MatrixXd& Y = enhanced ? sets.Y107 : sets.Y42;
   const Eigen::VectorXd weights = enhanced ? sets.W107 : Eigen::VectorXd();
-  std::unique_ptr<Regressor> model = CreatePerAxisRegressor(name);
+  std::unique_ptr<Regressor> model = CreatePerAxisRegressor(name, params);
   const bool use_weights = model->SupportsWeights();
   for (auto _ : state) {
     std::unique_ptr<Regressor> fresh = model->Clone();
@@ -62,6 +62,9 @@ void BM_Enhance(benchmark::State& state) {
 }
 
 BENCHMARK_CAPTURE(BM_Fit, gbdt, std::string("gbdt"))->Arg(42)->Arg(107)->Unit(benchmark::kMillisecond);
+// Ties (the UR10 joints repeat values) in row order instead of scikit-learn's sort order.
+BENCHMARK_CAPTURE(BM_Fit, gbdt_rows, std::string("gbdt"), ParamMap{{"tie_order", std::string("rows")}})
+    ->Arg(42)->Arg(107)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Fit, xgboost, std::string("xgboost"))->Arg(42)->Arg(107)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Fit, random_forest, std::string("random_forest"))->Arg(42)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Fit, bayesian_ridge, std::string("bayesian_ridge"))->Arg(42)->Unit(benchmark::kMillisecond);

@@ -342,7 +342,42 @@ uint32_t TreeBuilder::RandRInt(uint32_t low, uint32_t high) {
 //   [n_known_constants, n_total_constants)  features found constant at this node
 //   [n_total_constants, f_i)                features not drawn yet
 //   [f_i, d)                                non-constant features already examined
-TreeBuilder::Split TreeBuilder::NodeSplit(int* n_constant_features) {
+bool TreeBuilder::PresortedIsUnique(int f) const {
+  if (!options_.presort) return false;
+  if (options_.presort_ties) return true;
+  const int n = static_cast<int>(samples_.size());
+  const int* order = presorted_.data() + static_cast<size_t>(f) * n;
+  const float* column = X_->col(f).data();
+  for (int p = start_ + 1; p < end_; ++p) {
+    if (column[order[p]] == column[order[p - 1]]) return false;  // -0 == +0 too
+  }
+  return true;
+}
+
+void TreeBuilder::PartitionPresorted(int pos, int feature, double threshold) {
+  const int n = static_cast<int>(samples_.size());
+  const float* split_column = X_->col(feature).data();
+  for (int p = start_; p < end_; ++p) {
+    const int row = samples_[p];
+    goes_left_[row] = static_cast<double>(split_column[row]) <= threshold;
+  }
+  const int d = static_cast<int>(X_->cols());
+  for (int f = 0; f < d; ++f) {
+    int* order = presorted_.data() + static_cast<size_t>(f) * n;
+    int left = start_, right = 0;
+    for (int p = start_; p < end_; ++p) {
+      const int row = order[p];
+      if (goes_left_[row]) {
+        order[left++] = row;
+      } else {
+        presort_scratch_[right++] = row;
+      }
+    }
+    std::copy(presort_scratch_.data(), presort_scratch_.data() + right, order + pos);
+  }
+}
+
+TreeBuilder::Split TreeBuilder::NodeSplit(int* n_constant_features, bool partition_presort) {
   const int start = start_, end = end_;
   int* samples = samples_.data();
   int* features = features_.data();
@@ -377,11 +412,19 @@ TreeBuilder::Split TreeBuilder::NodeSplit(int* n_constant_features) {
     f_j += n_found_constants;
     const int feature = features[f_j];
     const float* column = X_->col(feature).data();
-    for (int p = start; p < end; ++p) entries[p] = MakeEntry(column[samples[p]], samples[p]);
-    SortByValue(entries + start, end - start, depth_limit);
-    for (int p = start; p < end; ++p) {
-      samples[p] = EntryRow(entries[p]);
-      xf[p] = column[samples[p]];
+    if (PresortedIsUnique(feature)) {
+      const int* order = presorted_.data() + static_cast<size_t>(feature) * samples_.size();
+      for (int p = start; p < end; ++p) {
+        samples[p] = order[p];
+        xf[p] = column[samples[p]];
+      }
+    } else {
+      for (int p = start; p < end; ++p) entries[p] = MakeEntry(column[samples[p]], samples[p]);
+      SortByValue(entries + start, end - start, depth_limit);
+      for (int p = start; p < end; ++p) {
+        samples[p] = EntryRow(entries[p]);
+        xf[p] = column[samples[p]];
+      }
     }
 
     if (xf[end - 1] <= AddFloat(xf[start], kFeatureThreshold)) {
@@ -432,6 +475,7 @@ TreeBuilder::Split TreeBuilder::NodeSplit(int* n_constant_features) {
     ResetLeft();
     UpdateLeft(best.pos);
     ChildrenImpurity(&best.impurity_left, &best.impurity_right);
+    if (partition_presort) PartitionPresorted(best.pos, best.feature, best.threshold);
   }
 
   // The known constants keep their original order for the children; append the new ones.
@@ -469,6 +513,27 @@ void TreeBuilder::Build(const Eigen::MatrixXf& X, const double* y, const double*
   constant_features_.assign(d, 0);
   entries_.resize(samples_.size());
   xf_.resize(samples_.size());
+  // The columns' sort orders over the build's rows (ties in any order: a node with ties sorts).
+  const int n = static_cast<int>(samples_.size());
+  if (!options_.presort) {
+    // Nothing to keep.
+  } else if (presort_X_ != &X || presort_rows_ != samples_ ||
+      presort_root_.size() != static_cast<size_t>(n) * d) {
+    presort_root_.resize(static_cast<size_t>(n) * d);
+    for (int f = 0; f < d; ++f) {
+      const float* column = X.col(f).data();
+      for (int p = 0; p < n; ++p) entries_[p] = MakeEntry(column[samples_[p]], samples_[p]);
+      std::sort(entries_.begin(), entries_.end());
+      for (int p = 0; p < n; ++p) presort_root_[static_cast<size_t>(f) * n + p] = EntryRow(entries_[p]);
+    }
+    presort_X_ = &X;
+    presort_rows_ = samples_;
+  }
+  if (options_.presort) {
+    presorted_ = presort_root_;
+    presort_scratch_.resize(n);
+    goes_left_.assign(m, 0);
+  }
   rand_r_state_ = static_cast<uint32_t>(random_state->RandInt(0, kRandRMax));
 
   std::vector<TreeNode>& nodes = tree->nodes_;
@@ -493,7 +558,8 @@ void TreeBuilder::Build(const Eigen::MatrixXf& X, const double* y, const double*
     is_leaf = is_leaf || entry.impurity <= kEpsilon;
     Split split;
     if (!is_leaf) {
-      split = NodeSplit(&entry.n_constant_features);
+      split = NodeSplit(&entry.n_constant_features,
+                        options_.presort && entry.depth + 1 < max_depth);
       is_leaf = split.pos >= entry.end;
       // NodeSplit left the criterion at the split; the node's own sums are unchanged.
     }

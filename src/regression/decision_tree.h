@@ -61,6 +61,13 @@ struct TreeOptions {
   int min_samples_leaf = 1;      // every child keeps at least this many rows
   double min_weight_leaf = 0.0;  // every child keeps at least this total weight
   int max_features = 0;          // non-constant features examined per split; 0 = all
+  // Take a node's order from the columns sorted once per build where it is unique (the same
+  // tree, bit for bit; false sorts every node, as scikit-learn does, for tests).
+  bool presort = true;
+  // With presort: ties too take the presorted order (rows in index order within a value)
+  // instead of scikit-learn's sort order. The same candidate splits; sums over tied rows are
+  // added in another order, so values differ from scikit-learn's at round-off.
+  bool presort_ties = false;
 };
 
 struct TreeNode {
@@ -113,6 +120,8 @@ class TreeBuilder {
   // Fits `tree` to rows of X (m x d) with targets y[0..m) and weights w[0..m) (w >= 0; rows with
   // w = 0 are left out). Draws the splitter seed (one randint(0, 2^31 - 1)) from random_state.
   // When row_leaf is given it receives the leaf of every row (rows left out included).
+  // Consecutive builds on the same X object with the same positive-weight rows reuse the
+  // columns' sort orders: X must not be modified in between.
   // Throws std::invalid_argument when no row has a positive weight.
   void Build(const Eigen::MatrixXf& X, const double* y, const double* w,
              NumpyRandomState* random_state, RegressionTree* tree,
@@ -136,7 +145,13 @@ class TreeBuilder {
   double ProxyImprovement() const;
   void ChildrenImpurity(double* left, double* right) const;
 
-  Split NodeSplit(int* n_constant_features);
+  // partition_presort: the children can be split, so the presorted columns are partitioned
+  // with the rows.
+  Split NodeSplit(int* n_constant_features, bool partition_presort);
+  // Rows of the node sorted by feature f when that order is unique (no two equal values):
+  // presorted_[f * n + p], p in [start_, end_), kept partitioned like samples_.
+  bool PresortedIsUnique(int f) const;
+  void PartitionPresorted(int pos, int feature, double threshold);
   uint32_t RandRInt(uint32_t low, uint32_t high);
 
   TreeOptions options_;
@@ -151,6 +166,16 @@ class TreeBuilder {
   std::vector<int> constant_features_;
   std::vector<uint64_t> entries_;  // (order key of x[f], row) of the node's rows, for sorting
   std::vector<float> xf_;          // x[f] of the node's rows in sorted order
+  // Every column's rows sorted once per build (or reused while X and the rows are the same):
+  // a node whose values of f are distinct takes its order from there instead of sorting (the
+  // ascending order is then unique, so it is the order scikit-learn's sort gives); a node with
+  // ties sorts as scikit-learn does.
+  std::vector<int> presorted_;
+  std::vector<int> presort_scratch_;
+  std::vector<char> goes_left_;
+  const Eigen::MatrixXf* presort_X_ = nullptr;
+  std::vector<int> presort_rows_;      // samples_ the presort was made for
+  std::vector<int> presort_root_;      // the columns' orders over all rows, before partitioning
 
   int start_ = 0, end_ = 0, pos_ = 0;
   double sum_total_ = 0.0, sq_sum_total_ = 0.0, weighted_n_node_ = 0.0;

@@ -156,6 +156,7 @@ void GbdtRegressor::Fit(const Eigen::MatrixXd& X, const Eigen::VectorXd& y,
   tree_options.min_samples_split = options_.min_samples_split;
   tree_options.min_samples_leaf = options_.min_samples_leaf;
   tree_options.max_features = options_.max_features;
+  tree_options.presort_ties = options_.tie_order == "rows";
   TreeBuilder builder(tree_options);
   NumpyRandomState random_state(static_cast<uint32_t>(options_.seed));
 
@@ -268,6 +269,11 @@ void GbdtOptions::DeclareFields(FieldVisitor* v) {
   v->Visit(Field("max_features", "features examined per split; 0 = all").Range(0, kMaxInt),
            &max_features);
   v->Visit(Field("seed", "random seed (scikit-learn random_state)").Range(0, kMaxInt), &seed);
+  v->Visit(Field("tie_order", "order of rows with equal feature values in a node: sklearn "
+                              "(scikit-learn's sort, bit-exact parity) or rows (row order: faster "
+                              "where values repeat; sums differ at round-off)")
+               .Choices({"sklearn", "rows"}),
+           &tie_order);
 }
 
 GbdtOptions GbdtOptions::FromParams(const ParamMap& params) {

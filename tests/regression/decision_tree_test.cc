@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -245,6 +246,68 @@ TEST(RegressionTreeTest, FriedmanCriterionAndDeterminism) {
     EXPECT_EQ(a.tree.nodes()[n].value, b.tree.nodes()[n].value);
   }
   EXPECT_EQ(a.row_leaf, b.row_leaf);
+}
+
+void ExpectSameTree(const RegressionTree& a, const RegressionTree& b, const std::string& what) {
+  ASSERT_EQ(a.NumNodes(), b.NumNodes()) << what;
+  for (int n = 0; n < a.NumNodes(); ++n) {
+    const TreeNode &x = a.nodes()[n], &y = b.nodes()[n];
+    EXPECT_EQ(x.feature, y.feature) << what << " node " << n;
+    EXPECT_EQ(x.threshold, y.threshold) << what << " node " << n;
+    EXPECT_EQ(x.left, y.left) << what << " node " << n;
+    EXPECT_EQ(x.value, y.value) << what << " node " << n;  // bit-equal: same summation order
+    EXPECT_EQ(x.impurity, y.impurity) << what << " node " << n;
+    EXPECT_EQ(x.weighted_num_samples, y.weighted_num_samples) << what << " node " << n;
+  }
+}
+
+// Taking a node's order from the presorted columns must build the tree sorting every node
+// builds (scikit-learn's way), bit for bit: on distinct values, on columns full of ties (which
+// fall back to the sort), with zero weights, deep trees, and one builder reused over builds with
+// changing targets (the GBDT case) and changing rows (the random-forest case).
+TEST(RegressionTreeTest, PresortedColumnsBuildTheTreeSortingBuilds) {
+  std::mt19937 rng(3);
+  std::normal_distribution<double> normal;
+  for (const int m : {7, 60, 400}) {
+    for (const bool ties : {false, true}) {
+      Eigen::MatrixXf X(m, 5);
+      for (int i = 0; i < m; ++i) {
+        for (int f = 0; f < 5; ++f) {
+          const double v = normal(rng);
+          // Ties: columns 1 and 3 take few values (and -0/+0 in column 3).
+          X(i, f) = static_cast<float>(!ties || f % 2 == 0 ? v : std::round(2 * v) / 2);
+          if (ties && f == 3 && X(i, f) == 0) X(i, f) = (i % 2 == 0) ? -0.0f : 0.0f;
+        }
+      }
+      for (const int depth : {3, 0}) {
+        TreeOptions sorting;
+        sorting.criterion = SplitCriterion::kFriedmanMse;
+        sorting.max_depth = depth;
+        sorting.presort = false;
+        TreeOptions presorting = sorting;
+        presorting.presort = true;
+        TreeBuilder with_sort(sorting), with_presort(presorting);
+        std::vector<double> w(m, 1.0);
+        for (int round = 0; round < 4; ++round) {
+          std::vector<double> y(m);
+          for (int i = 0; i < m; ++i) y[i] = std::sin(X(i, 0) * (round + 1)) + 0.1 * normal(rng);
+          if (round == 2) {
+            for (int i = 0; i < m; i += 3) w[i] = 0.0;  // other rows: the presort is rebuilt
+          }
+          NumpyRandomState s1(round), s2(round);
+          RegressionTree a, b;
+          std::vector<int> leaf_a, leaf_b;
+          with_sort.Build(X, y.data(), w.data(), &s1, &a, &leaf_a);
+          with_presort.Build(X, y.data(), w.data(), &s2, &b, &leaf_b);
+          const std::string what = "m " + std::to_string(m) + (ties ? " ties" : "") + " depth " +
+                                   std::to_string(depth) + " round " + std::to_string(round);
+          ExpectSameTree(a, b, what);
+          EXPECT_EQ(leaf_a, leaf_b) << what;
+          EXPECT_GT(a.NumNodes(), 1) << what;
+        }
+      }
+    }
+  }
 }
 
 }  // namespace

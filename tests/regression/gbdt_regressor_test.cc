@@ -31,6 +31,23 @@ Eigen::VectorXd TrainAndPredict(const GbdtOptions& options, const Eigen::MatrixX
   return model->Predict(X_eval).col(0);
 }
 
+// Largest |prediction - scikit-learn's| over the fixture's rows and axes.
+double FixtureDifference(const std::string& fixture, const Eigen::MatrixXd& X_eval,
+                         const GbdtOptions& options) {
+  const Ur10Split split = LoadSplit();
+  const FixtureTable table = ReadFixtureTable(FixturePath(fixture));
+  const char* columns[] = {"pred_x", "pred_y", "pred_z"};
+  double max_diff = 0.0;
+  for (int axis = 0; axis < 3; ++axis) {
+    const Eigen::VectorXd prediction =
+        TrainAndPredict(options, split.x_train, split.y_train.col(axis), X_eval);
+    for (Eigen::Index i = 0; i < X_eval.rows(); ++i) {
+      max_diff = std::max(max_diff, std::abs(prediction[i] - table.Number(i, columns[axis])));
+    }
+  }
+  return max_diff;
+}
+
 void ExpectFixtureParity(const std::string& fixture, const Eigen::MatrixXd& X_eval) {
   const Ur10Split split = LoadSplit();
   const FixtureTable table = ReadFixtureTable(FixturePath(fixture));
@@ -57,6 +74,22 @@ TEST(GbdtRegressorTest, TrainingPredictionsMatchScikitLearn) {
 // are broken the same way and the held-out predictions agree too.
 TEST(GbdtRegressorTest, TestPredictionsMatchScikitLearn) {
   ExpectFixtureParity("gbdt_test_predictions.csv", LoadSplit().x_test);
+}
+
+// tie_order: rows orders tied joint values by row instead of scikit-learn's sort: the UR10
+// joints repeat values, so sums are added in another order. Equally good splits (the same
+// partition of the training rows) are then broken differently: the training predictions stay
+// within round-off of scikit-learn's, held-out ones move where such a split separates them
+// (0.011 mm here). This is what the faster mode costs.
+TEST(GbdtRegressorTest, RowTieOrderKeepsTheTrainingPartition) {
+  GbdtOptions rows;
+  rows.tie_order = "rows";
+  const Ur10Split split = LoadSplit();
+  const double train = FixtureDifference("gbdt_train_predictions.csv", split.x_train, rows);
+  const double test = FixtureDifference("gbdt_test_predictions.csv", split.x_test, rows);
+  EXPECT_LE(train, 1e-9);
+  EXPECT_GT(test, 0.0);  // not the exact mode under another name
+  EXPECT_LE(test, 0.02);
 }
 
 // scikit-learn 1.2.1 on the 42 training rows, target residual_x, predictions on the first three
@@ -210,7 +243,7 @@ TEST(GbdtRegressorTest, FromParamsReadsChecksAndDescribesEveryParameter) {
   for (const DescribedField& spec : specs) names.push_back(spec.path);
   EXPECT_EQ(names, (std::vector<std::string>{"loss", "alpha", "learning_rate", "n_estimators",
                                              "max_depth", "min_samples_split", "min_samples_leaf",
-                                             "subsample", "max_features", "seed"}));
+                                             "subsample", "max_features", "seed", "tie_order"}));
 
   const GbdtOptions o = GbdtOptions::FromParams({{"loss", std::string("huber")},
                                                  {"alpha", 0.8},

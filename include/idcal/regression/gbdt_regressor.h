@@ -50,6 +50,10 @@ struct GbdtOptions {
   double subsample = 1.0;              // fraction of rows drawn (without replacement) per stage
   int max_features = 0;                // features examined per split; 0 = all
   int seed = 0;                        // scikit-learn random_state
+  // "sklearn": rows with equal values are ordered as scikit-learn's sort orders them (bit-exact
+  // parity); "rows": in row order, from columns sorted once (faster where values repeat, e.g.
+  // joint grids; results differ from scikit-learn's at round-off).
+  std::string tie_order = "sklearn";
 
   // The declaration of every parameter above (key = field name): bounds, choices, description.
   void DeclareFields(FieldVisitor* v);
