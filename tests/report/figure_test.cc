@@ -194,6 +194,28 @@ TEST_F(FigureTest, ScriptRerunsByHandFromFigureDirectory) {
   EXPECT_EQ(ReadAll(dir / "learning_curve.png").substr(0, 4), "\x89PNG");
 }
 
+// Runs write scripts that pick the terminal themselves (no gnuplot call to list terminals):
+// with cairo present they draw the picture the pngcairo script draws, byte for byte.
+TEST_F(FigureTest, SelfChoosingScriptDrawsThePngcairoPicture) {
+  for (const Figure& fig : {BarFigure(), ScatterFigure(), HeatFigure(), LineFigure()}) {
+    const std::string script = FigureScript(fig);
+    EXPECT_NE(script.find("GPVAL_TERMINALS"), std::string::npos);
+    EXPECT_NE(script.find("set terminal png noenhanced"), std::string::npos);
+    std::string png[2];
+    for (int k = 0; k < 2; ++k) {
+      const fs::path dir = root_ / (k == 0 ? "choose" : "cairo");
+      fs::create_directories(dir);
+      std::ofstream(dir / (fig.name + ".gp"), std::ios::binary) << (k == 0 ? script : FigureScript(fig, true));
+      std::ofstream(dir / (fig.name + ".csv"), std::ios::binary) << FigureCsv(fig);
+      const std::string command = "cd '" + dir.string() + "' && gnuplot " + fig.name + ".gp 2>/dev/null";
+      ASSERT_EQ(std::system(command.c_str()), 0) << fig.name;
+      png[k] = ReadAll(dir / (fig.name + ".png"));
+    }
+    EXPECT_EQ(png[0].substr(0, 4), "\x89PNG") << fig.name;
+    EXPECT_EQ(png[0], png[1]) << fig.name;
+  }
+}
+
 TEST_F(FigureTest, PlainPngTerminalScriptAlsoRenders) {
   // The fallback for a gnuplot without cairo: the same script with terminal png.
   fs::create_directories(root_);

@@ -104,6 +104,9 @@ std::string FigureCsv(const Figure& fig);
 // The gnuplot script that draws fig from "<name>.csv" in the current directory into
 // "<name>.png", with terminal pngcairo when use_pngcairo is true and png otherwise. Validates fig.
 std::string FigureScript(const Figure& fig, bool use_pngcairo);
+// The same choosing the terminal itself: pngcairo when gnuplot's GPVAL_TERMINALS lists it, png
+// otherwise (what runs write: no separate gnuplot call to ask for the terminals).
+std::string FigureScript(const Figure& fig);
 
 // text as a gnuplot string expression: single-quoted (so no backquote or macro substitution),
 // with ' doubled, newlines kept as "\n" pieces and other control characters turned into spaces.
