@@ -37,14 +37,22 @@ command -v taskset > /dev/null 2>&1 && taskset_one=(taskset -c 0)
 "${taskset_one[@]}" "$BUILD/bench/regression_benchmark" --benchmark_filter='BM_Fit/gbdt' \
   --benchmark_min_time=1 --benchmark_format=json > "$TMP/regression.json" 2> /dev/null
 
-echo "whole-process runs (5 each, median; all cores, then one)..." >&2
-for mode in all one; do
+echo "whole-process runs (5 each, median)..." >&2
+# all: all cores; one: one core; rows: all cores with GBDT tie_order: rows (the faster mode).
+for mode in all one rows; do
   for i in 1 2 3 4 5; do
     pin=()
     [[ $mode == one ]] && pin=("${taskset_one[@]}")
+    extra=()
+    [[ $mode == rows ]] && extra=(--set 'learners=[{name: gbdt, tie_order: rows}]')
     start=$(date +%s.%N)
-    "${pin[@]}" "$BUILD/idcal" run "$ROOT/bench/configs/paper_mode_gbdt.yaml" --out "$TMP/run_$mode$i" > /dev/null 2> "$TMP/run.err" \
-      || { cat "$TMP/run.err" >&2; exit 1; }
+    "${pin[@]}" "$BUILD/idcal" run "$ROOT/bench/configs/paper_mode_gbdt.yaml" "${extra[@]}" \
+      --out "$TMP/run_$mode$i" > /dev/null 2> "$TMP/run.err" || {
+        # A build older than tie_order: its rows mode is left out of the table.
+        [[ $mode == rows ]] && { echo "rows mode not run: $(tail -1 "$TMP/run.err")" >&2; break; }
+        cat "$TMP/run.err" >&2
+        exit 1
+      }
     end=$(date +%s.%N)
     echo "$start $end" >> "$TMP/runs_$mode.txt"
   done
@@ -65,6 +73,8 @@ def bench(name):
     return out
 cal, reg = bench("calibration.json"), bench("regression.json")
 def median_run(mode):
+    if not os.path.exists(os.path.join(tmp, "runs_%s.txt" % mode)):
+        return None
     runs = sorted(float(e) - float(s) for s, e in (l.split() for l in open(os.path.join(tmp, "runs_%s.txt" % mode))))
     return runs[len(runs) // 2]
 ref = json.load(open(os.path.join(tmp, "references.json")))
@@ -78,6 +88,7 @@ rows = [
     ("GBDT fit, 3 axes, 107 rows, tie_order: rows", reg.get("BM_Fit/gbdt_rows/107"), "gbdt_fit_107"),
     ("whole run: 30 splits x {none, ID-DE} x GBDT, paper mode, all cores", median_run("all"), "paper_mode_run"),
     ("the same run on one core", median_run("one"), "paper_mode_run"),
+    ("the same run, all cores, GBDT tie_order: rows", median_run("rows"), "paper_mode_run"),
 ]
 print("| figure | idcal | reference | ratio |")
 print("|---|---|---|---|")
