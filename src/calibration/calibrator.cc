@@ -280,10 +280,7 @@ bool ParameterStddev(const KinematicModel& model, const Eigen::VectorXd& params,
   // Gram matrix of the free columns, accumulated pose by pose.
   const Eigen::MatrixXd gram_all = IdentificationGram(model, params, data);
   const int f = static_cast<int>(free.size());
-  Eigen::MatrixXd gram(f, f);
-  for (int r = 0; r < f; ++r) {
-    for (int c = 0; c < f; ++c) gram(r, c) = gram_all(free[r], free[c]);
-  }
+  const Eigen::MatrixXd gram = gram_all(free, free);
   // Scale to unit diagonal (columns of unit norm) before inverting.
   Eigen::VectorXd scale(f);
   for (int c = 0; c < f; ++c) {

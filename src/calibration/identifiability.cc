@@ -95,13 +95,6 @@ void GreedyIndependentColumns(const Eigen::MatrixXd& gram, double floor2,
   std::vector<int> kept;
   Eigen::MatrixXd L = Eigen::MatrixXd::Zero(n, n);
   bool eigen_only = false;
-  const auto submatrix = [&](const std::vector<int>& cols) {
-    Eigen::MatrixXd sub(cols.size(), cols.size());
-    for (size_t r = 0; r < cols.size(); ++r) {
-      for (size_t c = 0; c < cols.size(); ++c) sub(r, c) = gram(cols[r], cols[c]);
-    }
-    return sub;
-  };
   Eigen::VectorXd w(n);
   for (int index : priority) {
     if (forced[index] || scale(index) == 0) continue;
@@ -123,11 +116,13 @@ void GreedyIndependentColumns(const Eigen::MatrixXd& gram, double floor2,
         decided = true;
       }
     }
-    std::vector<int> trial = kept;
-    trial.push_back(index);
-    if (!decided) keep = SmallestEigenvalue(submatrix(trial)) > floor2;
+    if (!decided) {
+      std::vector<int> trial = kept;
+      trial.push_back(index);
+      keep = SmallestEigenvalue(gram(trial, trial)) > floor2;
+    }
     if (!keep) continue;
-    kept = std::move(trial);
+    kept.push_back(index);
     (*is_free)[index] = true;
     if (eigen_only) continue;
     if (decided) {
@@ -135,7 +130,7 @@ void GreedyIndependentColumns(const Eigen::MatrixXd& gram, double floor2,
       L(k, k) = std::sqrt(complement);
     } else {
       const Eigen::MatrixXd shifted =
-          submatrix(kept) - floor2 * Eigen::MatrixXd::Identity(k + 1, k + 1);
+          gram(kept, kept) - floor2 * Eigen::MatrixXd::Identity(k + 1, k + 1);
       const Eigen::LLT<Eigen::MatrixXd> llt(shifted);
       if (llt.info() != Eigen::Success) {
         eigen_only = true;
@@ -233,11 +228,7 @@ IdentifiabilityReport AnalyzeIdentifiability(const KinematicModel& model,
 
   const int f = static_cast<int>(report.free.size());
   if (f > 0) {
-    Eigen::MatrixXd sub(f, f);
-    for (int r = 0; r < f; ++r) {
-      for (int c = 0; c < f; ++c) sub(r, c) = gram(report.free[r], report.free[c]);
-    }
-    const Eigen::VectorXd s = SingularValuesOfGram(sub);
+    const Eigen::VectorXd s = SingularValuesOfGram(gram(report.free, report.free));
     const double s_max = s(0), s_min = s(s.size() - 1);
     double log_sum = 0;
     for (Eigen::Index k = 0; k < s.size(); ++k) log_sum += std::log(s(k));

@@ -345,8 +345,7 @@ uint32_t TreeBuilder::RandRInt(uint32_t low, uint32_t high) {
 bool TreeBuilder::PresortedIsUnique(int f) const {
   if (!options_.presort) return false;
   if (options_.presort_ties) return true;
-  const int n = static_cast<int>(samples_.size());
-  const int* order = presorted_.data() + static_cast<size_t>(f) * n;
+  const int* order = PresortedColumn(f);
   const float* column = X_->col(f).data();
   for (int p = start_ + 1; p < end_; ++p) {
     if (column[order[p]] == column[order[p - 1]]) return false;  // -0 == +0 too
@@ -355,7 +354,6 @@ bool TreeBuilder::PresortedIsUnique(int f) const {
 }
 
 void TreeBuilder::PartitionPresorted(int pos, int feature, double threshold) {
-  const int n = static_cast<int>(samples_.size());
   const float* split_column = X_->col(feature).data();
   for (int p = start_; p < end_; ++p) {
     const int row = samples_[p];
@@ -363,7 +361,7 @@ void TreeBuilder::PartitionPresorted(int pos, int feature, double threshold) {
   }
   const int d = static_cast<int>(X_->cols());
   for (int f = 0; f < d; ++f) {
-    int* order = presorted_.data() + static_cast<size_t>(f) * n;
+    int* order = PresortedColumn(f);
     int left = start_, right = 0;
     for (int p = start_; p < end_; ++p) {
       const int row = order[p];
@@ -413,7 +411,7 @@ TreeBuilder::Split TreeBuilder::NodeSplit(int* n_constant_features, bool partiti
     const int feature = features[f_j];
     const float* column = X_->col(feature).data();
     if (PresortedIsUnique(feature)) {
-      const int* order = presorted_.data() + static_cast<size_t>(feature) * samples_.size();
+      const int* order = PresortedColumn(feature);
       for (int p = start; p < end; ++p) {
         samples[p] = order[p];
         xf[p] = column[samples[p]];
@@ -514,22 +512,20 @@ void TreeBuilder::Build(const Eigen::MatrixXf& X, const double* y, const double*
   entries_.resize(samples_.size());
   xf_.resize(samples_.size());
   // The columns' sort orders over the build's rows (ties in any order: a node with ties sorts).
-  const int n = static_cast<int>(samples_.size());
-  if (!options_.presort) {
-    // Nothing to keep.
-  } else if (presort_X_ != &X || presort_rows_ != samples_ ||
-      presort_root_.size() != static_cast<size_t>(n) * d) {
-    presort_root_.resize(static_cast<size_t>(n) * d);
-    for (int f = 0; f < d; ++f) {
-      const float* column = X.col(f).data();
-      for (int p = 0; p < n; ++p) entries_[p] = MakeEntry(column[samples_[p]], samples_[p]);
-      std::sort(entries_.begin(), entries_.end());
-      for (int p = 0; p < n; ++p) presort_root_[static_cast<size_t>(f) * n + p] = EntryRow(entries_[p]);
-    }
-    presort_X_ = &X;
-    presort_rows_ = samples_;
-  }
   if (options_.presort) {
+    const int n = static_cast<int>(samples_.size());
+    if (presort_X_ != &X || presort_rows_ != samples_ ||
+        presort_root_.size() != static_cast<size_t>(n) * d) {
+      presort_root_.resize(static_cast<size_t>(n) * d);
+      for (int f = 0; f < d; ++f) {
+        const float* column = X.col(f).data();
+        for (int p = 0; p < n; ++p) entries_[p] = MakeEntry(column[samples_[p]], samples_[p]);
+        std::sort(entries_.begin(), entries_.end());
+        for (int p = 0; p < n; ++p) presort_root_[static_cast<size_t>(f) * n + p] = EntryRow(entries_[p]);
+      }
+      presort_X_ = &X;
+      presort_rows_ = samples_;
+    }
     presorted_ = presort_root_;
     presort_scratch_.resize(n);
     goes_left_.assign(m, 0);

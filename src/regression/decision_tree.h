@@ -151,6 +151,10 @@ class TreeBuilder {
   // Rows of the node sorted by feature f when that order is unique (no two equal values):
   // presorted_[f * n + p], p in [start_, end_), kept partitioned like samples_.
   bool PresortedIsUnique(int f) const;
+  int* PresortedColumn(int f) { return presorted_.data() + static_cast<size_t>(f) * samples_.size(); }
+  const int* PresortedColumn(int f) const {
+    return presorted_.data() + static_cast<size_t>(f) * samples_.size();
+  }
   void PartitionPresorted(int pos, int feature, double threshold);
   uint32_t RandRInt(uint32_t low, uint32_t high);
 

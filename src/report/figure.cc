@@ -287,7 +287,6 @@ int RunProcess(const std::string& program, const std::vector<std::string>& args,
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-
 }  // namespace
 
 std::string GnuplotString(const std::string& text) {
