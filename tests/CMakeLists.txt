@@ -81,6 +81,7 @@ idcal_test(kinematics/chain_to_dh_test LIBS idcal::kinematics)
 idcal_test(urdf/urdf_robot_test LIBS idcal::urdf)
 idcal_test(cli/model_commands_test LIBS idcal::cli)
 idcal_test(cli/select_poses_test LIBS idcal::cli)
+idcal_test(cli/hardening_test LIBS idcal::cli)
 idcal_test(experiment/robot_loader_test LIBS idcal::experiment)
 add_test(NAME install_consumer_test
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/consumer_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})

@@ -1,55 +1,15 @@
 // `idcal import`: a pose table in another layout, read through a data dialect, written as idcal's
 // pose CSV (what every other command reads).
-#include <unistd.h>
-
-#include <cstdio>
-#include <filesystem>
-#include <fstream>
 
 #include "idcal/cli/commands.h"
 #include "idcal/core/error.h"
+#include "idcal/core/run_directory.h"
 #include "idcal/data/csv_reader.h"
 #include "idcal/experiment/data_loading.h"
 
 namespace idcal {
 namespace cli {
 namespace {
-
-namespace fs = std::filesystem;
-
-// Refuses an output that exists (unless forced), is a directory, or is the input itself.
-void CheckOutput(const std::string& out, const std::string& in, bool force) {
-  std::error_code ec;
-  const fs::file_status status = fs::status(out, ec);
-  if (!fs::exists(status)) return;
-  if (fs::is_directory(status)) throw InputError(out, 0, "", "is a directory (--out names a file)");
-  if (fs::equivalent(out, in, ec)) throw InputError(out, 0, "", "--out is the --in file");
-  if (!force) throw InputError(out, 0, "", "output file exists (use --force to replace it)");
-}
-
-// Writes `content` to a temporary file beside `path` and renames it into place, so that `path`
-// is either untouched or complete.
-void WriteFileAtomically(const std::string& path, const std::string& content) {
-  const std::string part = path + ".tmp-" + std::to_string(::getpid());
-  {
-    std::ofstream file(part, std::ios::binary | std::ios::trunc);
-    if (!file) {
-      throw InputError(path, 0, "", "cannot create the output file (does its directory exist?)");
-    }
-    file.write(content.data(), static_cast<std::streamsize>(content.size()));
-    file.close();
-    if (!file) {
-      std::remove(part.c_str());
-      throw std::runtime_error("cannot write " + part);
-    }
-  }
-  std::error_code ec;
-  fs::rename(part, path, ec);
-  if (ec) {
-    std::remove(part.c_str());
-    throw std::runtime_error("cannot rename " + part + " to " + path + ": " + ec.message());
-  }
-}
 
 // "orientation, position_std, temperature" or "none".
 std::string KeptGroups(const PoseDataset& data) {
@@ -80,10 +40,10 @@ int RunImport(const std::vector<std::string>& args, std::ostream& out) {
     return kExitOk;
   }
   const std::string in_path = flags.Get("in"), out_path = flags.Get("out");
-  CheckOutput(out_path, in_path, flags.GetSwitch("force"));
+  CheckOutputFile(out_path, flags.GetSwitch("force"), in_path);
   const DataDialect dialect = LoadDataDialect(flags.Get("dialect"));
   const PoseDataset data = ReadDialectCsv(in_path, dialect);
-  WriteFileAtomically(out_path, FormatPoseCsv(data));
+  WriteOutputFile(out_path, FormatPoseCsv(data));
   out << "imported " << data.NumPoses() << " rows, " << data.NumJoints() << " joints; kept "
       << KeptGroups(data) << "; wrote " << out_path << "\n";
   return kExitOk;

@@ -53,6 +53,21 @@ void ReportExtrapolation(int flagged, int total, const char* what) {
   }
 }
 
+// Joint vectors q1..qn [rad] of a CSV, each within the limits of the bundle's robot (as training
+// poses must be). Throws InputError naming the file, line and joint.
+NumericColumns ReadJointTable(const std::string& path, const CompensationModel& model) {
+  NumericColumns joints = ReadNumericColumns(path, JointColumns(model.NumJoints()));
+  for (Eigen::Index i = 0; i < joints.values.rows(); ++i) {
+    const Eigen::VectorXd q = joints.values.row(i).transpose();
+    const int j = model.robot_geometry().JointOutsideLimits(q);
+    if (j >= 0) {
+      throw InputError(path, joints.lines[i], "q" + std::to_string(j + 1),
+                       model.robot_geometry().JointLimitMessage(j, q(j)));
+    }
+  }
+  return joints;
+}
+
 PoseFrame FrameFlag(const FlagSet& flags) {
   PoseFrame frame = PoseFrame::kBase;
   if (!NameToEnum(PoseFrameNames(), flags.Get("frame"), &frame)) {
@@ -88,6 +103,10 @@ int RunFit(const std::vector<std::string>& input, std::ostream& out) {
   ExperimentTables tables = LoadExperimentTables(config);
   PoseDataset data = std::move(tables.train);
   if (tables.test) data = PoseDataset::Concatenate(data, *tables.test);
+  if (config.diffusion.enabled && data.NumPoses() < 2) {
+    config.Fail("diffusion.enabled", data.source + " has " + std::to_string(data.NumPoses()) +
+                                         " pose(s); ID-DE needs at least 2 training poses");
+  }
   // Problems with the data (the registration, an implausible nominal error) before writing.
   GeometricStage::CheckData(config.Pipeline(0, 0), data);
   RunDirectory run = RunDirectory::Create(flags.Get("out"), flags.GetSwitch("force"));
@@ -126,7 +145,7 @@ int RunPredict(const std::vector<std::string>& args, std::ostream& out) {
   const ExtrapolationOptions extrapolation = ExtrapolationFlags(flags);
   const PoseFrame frame = FrameFlag(flags);
   model.BaseToFrame(Eigen::Vector3d::Zero(), frame);  // the frame exists
-  const NumericColumns joints = ReadNumericColumns(flags.Get("joints"), JointColumns(model.NumJoints()));
+  const NumericColumns joints = ReadJointTable(flags.Get("joints"), model);
   CheckOutputFile(flags.Get("out"), flags.GetSwitch("force"));
   std::ostringstream csv;
   csv << "id,calibrated_x,calibrated_y,calibrated_z,residual_x,residual_y,residual_z,"
@@ -148,7 +167,7 @@ int RunPredict(const std::vector<std::string>& args, std::ostream& out) {
     for (int c = 0; c < 3; ++c) csv << "," << (p.has_stddev ? FormatNumber(p.residual_stddev(c)) : "");
     csv << "," << CsvText(outside) << "\n";
   }
-  WriteTextFile(flags.Get("out"), csv.str());
+  WriteOutputFile(flags.Get("out"), csv.str());
   ReportExtrapolation(flagged, static_cast<int>(joints.values.rows()), "poses");
   out << "predicted " << joints.values.rows() << " poses (" << flagged
       << " extrapolating); wrote " << flags.Get("out") << "\n";
@@ -181,7 +200,7 @@ int RunCompensate(const std::vector<std::string>& args, std::ostream& out) {
   const NumericColumns targets = ReadNumericColumns(flags.Get("targets"), {"x", "y", "z"});
   NumericColumns seeds;
   if (flags.Has("seed-joints")) {
-    seeds = ReadNumericColumns(flags.Get("seed-joints"), JointColumns(model.NumJoints()));
+    seeds = ReadJointTable(flags.Get("seed-joints"), model);
     if (seeds.values.rows() != targets.values.rows()) {
       throw InputError(flags.Get("seed-joints"), 0, "", "one seed row per target needed");
     }
@@ -217,7 +236,7 @@ int RunCompensate(const std::vector<std::string>& args, std::ostream& out) {
         << CsvText(outside) << "\n";
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  WriteTextFile(flags.Get("out"), csv.str());
+  WriteOutputFile(flags.Get("out"), csv.str());
   ReportExtrapolation(flagged, static_cast<int>(targets.values.rows()), "joint commands");
   out << "compensated " << targets.values.rows() << " targets (" << failed << " not reached, "
       << flagged << " extrapolating) in "
@@ -266,7 +285,7 @@ int RunExport(const std::vector<std::string>& args, std::ostream& out) {
   }
   if (flags.Has("out")) {
     CheckOutputFile(flags.Get("out"), flags.GetSwitch("force"));
-    WriteTextFile(flags.Get("out"), text);
+    WriteOutputFile(flags.Get("out"), text);
     out << "wrote " << flags.Get("out") << "\n";
   } else {
     out << text;

@@ -171,7 +171,7 @@ int RunSelectPoses(const std::vector<std::string>& args, std::ostream& out) {
     for (int j = 0; j < n; ++j) csv << "," << FormatNumber(candidates.values(row, j));
     csv << "," << FormatNumber(result.criterion[k]) << "\n";
   }
-  WriteTextFile(flags.Get("out"), csv.str());
+  WriteOutputFile(flags.Get("out"), csv.str());
 
   Eigen::MatrixXd measured(keep.rows() + static_cast<Eigen::Index>(result.chosen.size()), n);
   measured << keep, candidates.values(result.chosen, Eigen::all);

@@ -3,6 +3,8 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
@@ -39,6 +41,49 @@ bool IsOccupied(const fs::path& path) {
   return !fs::is_empty(path, ec) || ec;
 }
 
+// The nearest existing ancestor of `path` must be a directory; returns the missing ancestors,
+// outermost first. Throws InputError naming `path` otherwise.
+std::vector<fs::path> MissingParents(const fs::path& path, const std::string& what) {
+  std::vector<fs::path> missing;
+  for (fs::path p = path.parent_path(); !p.empty(); p = p.parent_path()) {
+    std::error_code ec;
+    const fs::file_status status = fs::status(p, ec);
+    if (fs::exists(status)) {
+      if (!fs::is_directory(status)) {
+        throw InputError(path.string(), 0, "",
+                         "cannot create the " + what + ": '" + p.string() + "' is not a directory");
+      }
+      break;
+    }
+    missing.insert(missing.begin(), p);
+    if (p == p.parent_path()) break;
+  }
+  return missing;
+}
+
+// Creates the missing parents of `path`; returns them, outermost first.
+std::vector<std::string> CreateParents(const fs::path& path, const std::string& what) {
+  std::vector<std::string> created;
+  for (const fs::path& p : MissingParents(path, what)) {
+    std::error_code ec;
+    if (!fs::create_directory(p, ec) && ec) {
+      for (auto it = created.rbegin(); it != created.rend(); ++it) fs::remove(*it, ec);
+      throw InputError(path.string(), 0, "",
+                       "cannot create directory '" + p.string() + "': " + ec.message());
+    }
+    created.push_back(p.string());
+  }
+  return created;
+}
+
+// Removes the directories CreateParents made, innermost first, where they are empty.
+void RemoveCreated(const std::vector<std::string>& created) noexcept {
+  for (auto it = created.rbegin(); it != created.rend(); ++it) {
+    std::error_code ec;
+    fs::remove(*it, ec);  // fails, harmlessly, on a directory that is not empty
+  }
+}
+
 // The InputError raised when final_path may not be replaced.
 InputError OccupiedError(const std::string& final_path) {
   return InputError(final_path, 0, "",
@@ -47,29 +92,83 @@ InputError OccupiedError(const std::string& final_path) {
 
 }  // namespace
 
+void CheckOutputFile(const std::string& path, bool force, const std::string& input) {
+  if (path.empty()) throw InputError("output file path is empty");
+  std::error_code ec;
+  const fs::file_status status = fs::status(path, ec);
+  if (fs::is_directory(status)) throw InputError(path, 0, "", "is a directory (--out names a file)");
+  const std::vector<fs::path> missing = MissingParents(path, "output file");
+  if (!missing.empty()) {
+    throw InputError(path, 0, "", "cannot create the output file: directory '" +
+                                      missing.front().string() + "' does not exist");
+  }
+  if (!fs::exists(status)) return;
+  if (!input.empty() && fs::equivalent(path, input, ec)) {
+    throw InputError(path, 0, "", "the output is the input file '" + input + "'");
+  }
+  if (!force) throw InputError(path, 0, "", "output file exists (use --force to replace it)");
+}
+
+void WriteOutputFile(const std::string& path, const std::string& content) {
+  CheckOutputFile(path, /*force=*/true);
+  const std::string part = path + ".part-" + std::to_string(::getpid());
+  std::string failure;
+  {
+    std::ofstream out(part, std::ios::binary | std::ios::trunc);
+    if (!out) failure = std::string("cannot create '") + part + "': " + std::strerror(errno);
+    out.write(content.data(), static_cast<std::streamsize>(content.size()));
+    out.close();
+    if (failure.empty() && !out) failure = "cannot write '" + part + "'";
+  }
+  std::error_code ec;
+  if (failure.empty()) {
+    fs::rename(part, path, ec);
+    if (ec) failure = "cannot rename '" + part + "' into place: " + ec.message();
+  }
+  if (failure.empty()) return;
+  fs::remove(part, ec);
+  throw InputError(path, 0, "", failure);
+}
+
 RunDirectory RunDirectory::Create(const std::string& final_path, bool force) {
   const std::string target = StripTrailingSlashes(final_path);
   if (target.empty()) throw InputError("output directory path is empty");
   if (!force && IsOccupied(target)) throw OccupiedError(target);
-  const fs::path parent = fs::path(target).parent_path();
-  if (!parent.empty()) fs::create_directories(parent);
+  {
+    std::error_code ec;
+    const fs::file_status status = fs::symlink_status(target, ec);
+    if (!force && fs::exists(status) && !fs::is_directory(status)) {
+      throw InputError(target, 0, "", "exists and is not a directory (use --force to replace it)");
+    }
+  }
+  std::vector<std::string> created = CreateParents(target, "output directory");
   // create_directory returns false when the name is taken, so pick the next counter value.
   const std::string prefix = target + ".tmp-" + std::to_string(::getpid()) + "-";
   for (;;) {
     std::string staging = prefix + std::to_string(staging_counter++);
-    if (fs::create_directory(staging)) return RunDirectory(target, std::move(staging), force);
+    std::error_code ec;
+    if (fs::create_directory(staging, ec)) {
+      return RunDirectory(target, std::move(staging), force, std::move(created));
+    }
+    if (ec) {
+      RemoveCreated(created);
+      throw InputError(target, 0, "", "cannot create the output directory: " + ec.message());
+    }
   }
 }
 
-RunDirectory::RunDirectory(std::string final_path, std::string staging_path, bool force)
+RunDirectory::RunDirectory(std::string final_path, std::string staging_path, bool force,
+                           std::vector<std::string> created_parents)
     : final_path_(std::move(final_path)),
       staging_path_(std::move(staging_path)),
+      created_parents_(std::move(created_parents)),
       force_(force),
       active_(true) {}
 
 RunDirectory::RunDirectory(RunDirectory&& other) noexcept
     : final_path_(std::move(other.final_path_)),
       staging_path_(std::move(other.staging_path_)),
+      created_parents_(std::move(other.created_parents_)),
       force_(other.force_),
       active_(other.active_) {
   other.active_ = false;
@@ -80,6 +179,7 @@ RunDirectory& RunDirectory::operator=(RunDirectory&& other) noexcept {
     RemoveStaging();
     final_path_ = std::move(other.final_path_);
     staging_path_ = std::move(other.staging_path_);
+    created_parents_ = std::move(other.created_parents_);
     force_ = other.force_;
     active_ = other.active_;
     other.active_ = false;
@@ -93,6 +193,7 @@ void RunDirectory::RemoveStaging() noexcept {
   if (!active_) return;
   std::error_code ec;
   fs::remove_all(staging_path_, ec);
+  RemoveCreated(created_parents_);
   active_ = false;
 }
 

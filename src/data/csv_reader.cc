@@ -1,6 +1,5 @@
 #include "idcal/data/csv_reader.h"
 
-#include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -210,20 +209,8 @@ class PoseCsvParser {
     return value;
   }
 
-  // An integer id from the whole field.
   long long ParseId(const std::vector<std::string>& fields) const {
-    const std::string& text = fields[id_column_];
-    if (text.empty()) throw InputError(source_, line_number_, "id", "empty value");
-    char* end = nullptr;
-    errno = 0;
-    const long long value = std::strtoll(text.c_str(), &end, 10);
-    if (end != text.c_str() + text.size()) {
-      throw InputError(source_, line_number_, "id", "not an integer: '" + text + "'");
-    }
-    if (errno == ERANGE) {
-      throw InputError(source_, line_number_, "id", "out of range: '" + text + "'");
-    }
-    return value;
+    return ParsePoseId(fields[id_column_], source_, line_number_, "id");
   }
 
   // Three numbers from the given columns.

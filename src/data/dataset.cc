@@ -1,5 +1,6 @@
 #include "idcal/data/dataset.h"
 
+#include <charconv>
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
@@ -118,6 +119,23 @@ PoseDataset PoseDataset::Concatenate(const PoseDataset& a, const PoseDataset& b)
     out.extra.col(c) << a.extra.col(a_columns[c]), b.extra.col(b_columns[c]);
   }
   return out;
+}
+
+long long ParsePoseId(const std::string& text, const std::string& source, int line,
+                      const std::string& field) {
+  if (text.empty()) throw InputError(source, line, field, "empty value");
+  const bool plus = text[0] == '+' && text.size() > 1 && text[1] >= '0' && text[1] <= '9';
+  const char* begin = text.data() + (plus ? 1 : 0);
+  const char* end = text.data() + text.size();
+  long long value = 0;
+  const std::from_chars_result result = std::from_chars(begin, end, value);
+  if (result.ec == std::errc::result_out_of_range) {
+    throw InputError(source, line, field, "out of range: '" + text + "'");
+  }
+  if (result.ec != std::errc() || result.ptr != end) {
+    throw InputError(source, line, field, "not an integer: '" + text + "'");
+  }
+  return value;
 }
 
 }  // namespace idcal

@@ -240,16 +240,7 @@ class DialectReader {
   }
 
   long long Id(const std::vector<std::string>& fields) const {
-    const std::string& text = fields[id_position_];
-    if (text.empty()) throw InputError(source_, line_, dialect_.id, "empty value");
-    const bool plus = text[0] == '+' && text.size() > 1 && text[1] >= '0' && text[1] <= '9';
-    const char* begin = text.data() + (plus ? 1 : 0);
-    long long value = 0;
-    const std::from_chars_result result = std::from_chars(begin, text.data() + text.size(), value);
-    if (result.ec != std::errc() || result.ptr != text.data() + text.size()) {
-      throw InputError(source_, line_, dialect_.id, "not an integer id: '" + text + "'");
-    }
-    return value;
+    return ParsePoseId(fields[id_position_], source_, line_, dialect_.id);
   }
 
   void ReadRow(const std::vector<std::string>& fields) {

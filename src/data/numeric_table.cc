@@ -2,19 +2,29 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <unordered_map>
 
 #include "idcal/core/error.h"
+#include "idcal/data/dataset.h"
 
 namespace idcal {
 namespace {
 
+// The comma-separated cells of a line, spaces and tabs around each removed (a blank line has none).
 std::vector<std::string> SplitLine(std::string line) {
   if (!line.empty() && line.back() == '\r') line.pop_back();
   std::vector<std::string> cells;
+  if (line.find_first_not_of(" \t") == std::string::npos) return cells;
   std::stringstream stream(line);
-  for (std::string cell; std::getline(stream, cell, ',');) cells.push_back(cell);
+  for (std::string cell; std::getline(stream, cell, ',');) {
+    const size_t first = cell.find_first_not_of(" \t");
+    const size_t last = cell.find_last_not_of(" \t");
+    cells.push_back(first == std::string::npos ? "" : cell.substr(first, last - first + 1));
+  }
+  if (line.back() == ',') cells.push_back("");
   return cells;
 }
 
@@ -22,10 +32,13 @@ std::vector<std::string> SplitLine(std::string line) {
 
 NumericColumns ReadNumericColumns(const std::string& path, const std::vector<std::string>& columns,
                                   bool exact_header) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw InputError(path, 0, "", "is a directory");
   std::ifstream in(path);
   if (!in) throw InputError(path, 0, "", "cannot open file");
   std::string line;
   if (!std::getline(in, line)) throw InputError(path, 0, "", "file is empty");
+  if (line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // a UTF-8 byte order mark
   const std::vector<std::string> header = SplitLine(line);
   if (exact_header && header != columns) {
     std::string want;
@@ -35,6 +48,13 @@ NumericColumns ReadNumericColumns(const std::string& path, const std::vector<std
   std::vector<int> index(columns.size(), -1);
   int id_column = -1;
   for (size_t c = 0; c < header.size(); ++c) {
+    for (size_t e = 0; e < c; ++e) {
+      if (header[e] == header[c]) {
+        throw InputError(path, 1, header[c], "column named twice (columns " +
+                                                 std::to_string(e + 1) + " and " +
+                                                 std::to_string(c + 1) + ")");
+      }
+    }
     if (header[c] == "id") id_column = static_cast<int>(c);
     for (size_t k = 0; k < columns.size(); ++k) {
       if (header[c] == columns[k]) index[k] = static_cast<int>(c);
@@ -45,6 +65,7 @@ NumericColumns ReadNumericColumns(const std::string& path, const std::vector<std
   }
   NumericColumns table;
   std::vector<std::vector<double>> rows;
+  std::unordered_map<long long, int> line_of_id;
   for (int number = 2; std::getline(in, line); ++number) {
     const std::vector<std::string> cells = SplitLine(line);
     if (cells.empty()) continue;
@@ -63,8 +84,16 @@ NumericColumns ReadNumericColumns(const std::string& path, const std::vector<std
       row.push_back(v);
     }
     rows.push_back(row);
-    table.ids.push_back(id_column >= 0 ? std::atoll(cells[id_column].c_str())
-                                       : static_cast<long long>(rows.size()));
+    const long long id = id_column >= 0 ? ParsePoseId(cells[id_column], path, number, "id")
+                                        : static_cast<long long>(rows.size());
+    const auto [first, inserted] = line_of_id.emplace(id, number);
+    if (!inserted) {
+      throw InputError(path, number, "id", "duplicate id " + std::to_string(id) +
+                                               " (first on line " +
+                                               std::to_string(first->second) + ")");
+    }
+    table.ids.push_back(id);
+    table.lines.push_back(number);
   }
   if (rows.empty()) throw InputError(path, 0, "", "no data rows");
   table.values.resize(static_cast<Eigen::Index>(rows.size()),

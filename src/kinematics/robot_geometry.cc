@@ -1,6 +1,7 @@
 #include "idcal/kinematics/robot_geometry.h"
 
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <utility>
 
@@ -213,12 +214,20 @@ double RobotGeometry::McpcRotationAlpha(int i) const {
   return mcpc_rotation_alpha.empty() ? alpha[i] : mcpc_rotation_alpha[i];
 }
 
-bool RobotGeometry::WithinLimits(const Eigen::VectorXd& q, double margin) const {
-  if (q.size() != NumJoints()) return false;
+int RobotGeometry::JointOutsideLimits(const Eigen::VectorXd& q, double margin) const {
   for (int i = 0; i < NumJoints(); ++i) {
-    if (!(q(i) >= lower[i] - margin && q(i) <= upper[i] + margin)) return false;
+    if (!(q(i) >= lower[i] - margin && q(i) <= upper[i] + margin)) return i;
   }
-  return true;
+  return -1;
+}
+
+std::string RobotGeometry::JointLimitMessage(int joint, double value) const {
+  char text[200];
+  std::snprintf(text, sizeof(text), "q%d = %.6g rad is beyond the limits [%.6g, %.6g] rad of ",
+                joint + 1, value, lower[joint], upper[joint]);
+  std::string message = std::string(text) + joint_names[joint] + " (robot '" + name + "')";
+  if (std::abs(value) > 2 * M_PI) message += ": are the angles in degrees?";
+  return message;
 }
 
 RobotGeometry Ur10Geometry() {

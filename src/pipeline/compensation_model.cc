@@ -186,6 +186,7 @@ CompensationModel CompensationModel::Fit(const PipelineConfig& config, const Pos
   CompensationModel m;
   m.SetTraining(data);
   m.pipeline_ = std::make_shared<const FittedPipeline>(FittedPipeline::Fit(config, data));
+  m.robot_geometry_ = std::make_shared<const RobotGeometry>(config.calibration.Robot());
   return m;
 }
 
@@ -364,6 +365,7 @@ CompensationModel CompensationModel::Load(const std::string& directory) {
   m.pipeline_ = std::make_shared<const FittedPipeline>(FittedPipeline::FitWithGeometry(
       config, m.training_,
       GeometricStage::FromParameters(config, params, layout, registration.get())));
+  m.robot_geometry_ = config.calibration.resolved_robot;
 
   const std::string check_path = (fs::path(directory) / kCheckFile).string();
   std::vector<std::string> check_header = JointNames(static_cast<int>(joints));

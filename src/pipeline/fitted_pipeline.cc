@@ -17,11 +17,20 @@
 namespace idcal {
 namespace {
 
-void CheckJoints(const PoseDataset& data, const GeometryOptions& geometry, int model_joints) {
-  if (data.NumJoints() != model_joints) {
+void CheckJoints(const PoseDataset& data, const GeometryOptions& geometry,
+                 const RobotGeometry& robot) {
+  if (data.NumJoints() != robot.NumJoints()) {
     throw InputError(data.source, 1, "q" + std::to_string(data.NumJoints()),
                      "data have " + std::to_string(data.NumJoints()) + " joints, robot '" +
-                         geometry.robot + "' has " + std::to_string(model_joints));
+                         geometry.robot + "' has " + std::to_string(robot.NumJoints()));
+  }
+  for (int i = 0; i < data.NumPoses(); ++i) {
+    const Eigen::VectorXd q = data.q.row(i).transpose();
+    const int j = robot.JointOutsideLimits(q);
+    if (j >= 0) {
+      throw InputError(data.source, i < static_cast<int>(data.lines.size()) ? data.lines[i] : 0,
+                       "q" + std::to_string(j + 1), robot.JointLimitMessage(j, q(j)));
+    }
   }
 }
 
@@ -47,6 +56,10 @@ int TrainWithDiffusion(const PipelineConfig& config, const Eigen::MatrixXd& X,
   if (!config.diffusion.enabled) {
     learner->Train(X, Y);
     return static_cast<int>(X.rows());
+  }
+  if (X.rows() < 2) {
+    throw InputError("ID-DE (diffusion.enabled) needs at least 2 training poses, got " +
+                     std::to_string(X.rows()) + ": measure more poses or disable it");
   }
   DiffusionOptions options = config.diffusion.options;
   options.seed = config.seed;
@@ -231,7 +244,7 @@ GeometricStage GeometricStage::Fit(const PipelineConfig& config, const PoseDatas
     return stage;
   }
   RobotGeometry robot = config.calibration.Robot();
-  CheckJoints(train, config.calibration, robot.NumJoints());
+  CheckJoints(train, config.calibration, robot);
   CheckCoordinates(train);
   const MeasurementOptions& measurement = config.calibration.calibrator.measurement;
   const MeasurementLayout layout = measurement.LayoutOf(train);

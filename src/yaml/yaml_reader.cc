@@ -22,15 +22,16 @@ class Converter {
   Converter(const std::string& source, const YamlLimits& limits)
       : source_(source), limits_(limits) {}
 
-  ConfigNode Convert(const YAML::Node& node, int depth, int fallback_line) {
+  // `path` is the key path of the node ("ablation.axes[0].values"), named in limit errors.
+  ConfigNode Convert(const YAML::Node& node, int depth, int fallback_line, const std::string& path) {
     const int line = LineOf(node) > 0 ? LineOf(node) : fallback_line;
     if (++nodes_ > limits_.max_nodes) {
-      throw InputError(source_, line, "",
+      throw InputError(source_, line, path,
                        "the document expands to more than " + std::to_string(limits_.max_nodes) +
                            " values (alias expansion?); refusing to read it");
     }
     if (depth > limits_.max_depth) {
-      throw InputError(source_, line, "",
+      throw InputError(source_, line, path,
                        "nesting deeper than " + std::to_string(limits_.max_depth) + " levels");
     }
     switch (node.Type()) {
@@ -40,7 +41,7 @@ class Converter {
       case YAML::NodeType::Scalar: {
         const std::string& text = node.Scalar();
         if (static_cast<long long>(text.size()) > limits_.max_scalar_bytes) {
-          throw InputError(source_, line, "",
+          throw InputError(source_, line, path,
                            "a value of " + std::to_string(text.size()) + " bytes (limit " +
                                std::to_string(limits_.max_scalar_bytes) + ")");
         }
@@ -50,12 +51,15 @@ class Converter {
       }
       case YAML::NodeType::Sequence: {
         if (static_cast<long long>(node.size()) > limits_.max_list_items) {
-          throw InputError(source_, line, "",
+          throw InputError(source_, line, path,
                            "a list of " + std::to_string(node.size()) + " entries (limit " +
                                std::to_string(limits_.max_list_items) + ")");
         }
         ConfigNode list = ConfigNode::List(line);
-        for (const YAML::Node& item : node) list.Push(Convert(item, depth + 1, line));
+        int index = 0;
+        for (const YAML::Node& item : node) {
+          list.Push(Convert(item, depth + 1, line, path + "[" + std::to_string(index++) + "]"));
+        }
         return list;
       }
       case YAML::NodeType::Map: {
@@ -64,11 +68,15 @@ class Converter {
         for (auto it = node.begin(); it != node.end(); ++it) {
           const int key_line = LineOf(it->first) > 0 ? LineOf(it->first) : line;
           if (!it->first.IsScalar()) {
-            throw InputError(source_, key_line, "", "a key must be a name, not a list or map");
+            throw InputError(source_, key_line, path, "a key must be a name, not a list or map");
           }
           const std::string key = it->first.Scalar();
-          if (!seen.insert(key).second) throw InputError(source_, key_line, key, "key given twice");
-          ConfigNode value = Convert(it->second, depth + 1, key_line);
+          if (!seen.insert(key).second) {
+            throw InputError(source_, key_line, path.empty() ? key : path + "." + key,
+                             "key given twice");
+          }
+          ConfigNode value =
+              Convert(it->second, depth + 1, key_line, path.empty() ? key : path + "." + key);
           if (value.IsNull()) value.line = key_line;  // an empty value's mark is the next token's
           map.entries().push_back(ConfigNode::Entry{key, key_line, std::move(value)});
         }
@@ -95,7 +103,7 @@ ConfigNode ParseYaml(const std::string& text, const std::string& source, const Y
                      "YAML syntax error: " + e.msg);
   }
   try {
-    return Converter(source, limits).Convert(root, 0, 1);
+    return Converter(source, limits).Convert(root, 0, 1, "");
   } catch (const YAML::Exception& e) {
     throw InputError(source, e.mark.line < 0 ? 0 : e.mark.line + 1, "", e.msg);
   }

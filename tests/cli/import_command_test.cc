@@ -93,7 +93,7 @@ TEST_F(ImportCommandTest, AnExistingOutputIsReplacedOnlyWithForce) {
   const std::string dialect =
       Write("d.yaml", "delimiter: \";\"\njoints: {columns: [j]}\nposition: {columns: [x, y, z]}\n");
   EXPECT_EQ(Run({"import", "--dialect", dialect, "--in", raw, "--out", raw, "--force"}), 2);
-  EXPECT_NE(err_.str().find("--in"), std::string::npos) << err_.str();
+  EXPECT_NE(err_.str().find("is the input file"), std::string::npos) << err_.str();
   EXPECT_EQ(Slurp(raw), "j;x;y;z\n0;1;2;3\n");
   fs::create_directories(dir_ / "sub");
   EXPECT_EQ(Run({"import", "--dialect", dialect, "--in", raw, "--out", (dir_ / "sub").string(),

@@ -184,6 +184,60 @@ TEST_F(RunDirectoryTest, CreatesParentDirectories) {
   EXPECT_EQ(ReadAll(final_path / "f"), "1");
 }
 
+TEST_F(RunDirectoryTest, ParentsItCreatedGoWhenTheRunIsNotCommitted) {
+  fs::create_directories(root_ / "kept");
+  {
+    RunDirectory run = RunDirectory::Create((root_ / "kept" / "new1" / "new2" / "run").string(),
+                                            false);
+    EXPECT_TRUE(fs::is_directory(root_ / "kept" / "new1" / "new2"));
+  }  // a command that failed after creating its output directory
+  EXPECT_TRUE(fs::is_directory(root_ / "kept"));  // existed before: kept
+  EXPECT_FALSE(fs::exists(root_ / "kept" / "new1"));
+  // Kept when the run is committed as failed (the failed directory lives inside them).
+  RunDirectory failed = RunDirectory::Create((root_ / "f1" / "run").string(), false);
+  const std::string kept = failed.CommitAsFailed("boom");
+  EXPECT_TRUE(fs::is_directory(kept));
+}
+
+TEST_F(RunDirectoryTest, AnAncestorThatIsAFileIsAnInputErrorNamingIt) {
+  WriteText(root_ / "afile", "x");
+  try {
+    RunDirectory::Create((root_ / "afile" / "sub" / "run").string(), false);
+    FAIL() << "created a directory under a file";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), (root_ / "afile" / "sub" / "run").string());
+    EXPECT_NE(e.message().find("'" + (root_ / "afile").string() + "' is not a directory"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(RootEntries(), std::vector<std::string>{"afile"});
+}
+
+TEST_F(RunDirectoryTest, OutputFilesAreCheckedFirstAndWrittenWhole) {
+  const fs::path out = root_ / "out.csv";
+  CheckOutputFile(out.string(), false);  // a new file in an existing directory
+  WriteOutputFile(out.string(), "a,b\n");
+  EXPECT_EQ(ReadAll(out), "a,b\n");
+  EXPECT_THROW(CheckOutputFile(out.string(), false), InputError);  // exists
+  CheckOutputFile(out.string(), true);
+  EXPECT_THROW(CheckOutputFile(out.string(), true, out.string()), InputError);  // is the input
+  const auto expect_refused = [&](const fs::path& path, const std::string& fragment) {
+    try {
+      CheckOutputFile(path.string(), true);
+      ADD_FAILURE() << path;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), path.string());
+      EXPECT_NE(e.message().find(fragment), std::string::npos) << e.what();
+    }
+    EXPECT_THROW(WriteOutputFile(path.string(), "x"), InputError) << path;
+  };
+  expect_refused(root_, "is a directory");
+  expect_refused(out / "x.csv", "is not a directory");
+  expect_refused(root_ / "missing" / "deeper" / "x.csv", "does not exist");
+  // Nothing was left behind: no temporaries, no directories.
+  EXPECT_EQ(RootEntries(), std::vector<std::string>{"out.csv"});
+}
+
 TEST_F(RunDirectoryTest, TrailingSlashNamesTheSameDirectory) {
   RunDirectory run = RunDirectory::Create((root_ / "run").string() + "/", false);
   EXPECT_EQ(run.final_path(), (root_ / "run").string());

@@ -54,6 +54,27 @@ TEST(NumericColumns, ErrorsNameFileLineAndColumn) {
   expect_error("", false, 0, "");                     // empty file
   expect_error("y,x\n1,2\n", true, 1, "");            // exact header required
   EXPECT_THROW(ReadNumericColumns("/nonexistent/x.csv", {"x"}), InputError);
+  // Ids as the pose loader reads them: integers, each once.
+  expect_error("id,x,y\n1,1,2\n2,1,2\n1,1,2\n", false, 4, "id");  // duplicate id
+  expect_error("id,x,y\n1.5,1,2\n", false, 2, "id");              // not an integer
+  expect_error("id,x,y\n,1,2\n", false, 2, "id");                 // empty
+  expect_error("id,x,y\n99999999999999999999,1,2\n", false, 2, "id");  // out of range
+  expect_error("x,y,x\n1,2,3\n", false, 1, "x");                  // a column named twice
+  const std::string dir = std::filesystem::temp_directory_path().string();
+  EXPECT_THROW(ReadNumericColumns(dir, {"x"}), InputError);          // a directory
+}
+
+TEST(NumericColumns, ReadsWhatThePoseLoaderReads) {
+  // A byte order mark, spaces around fields, blank and whitespace-only lines, CRLF.
+  const std::string path =
+      Write("loose.csv", "\xEF\xBB\xBFid , x,y\r\n\r\n 4 , 1.5 ,2\n   \n\t5,3,\t4\r\n\n");
+  const NumericColumns t = ReadNumericColumns(path, {"x", "y"});
+  ASSERT_EQ(t.values.rows(), 2);
+  EXPECT_EQ(t.ids, (std::vector<long long>{4, 5}));
+  EXPECT_EQ(t.lines, (std::vector<int>{3, 5}));
+  EXPECT_DOUBLE_EQ(t.values(0, 0), 1.5);
+  EXPECT_DOUBLE_EQ(t.values(1, 1), 4.0);
+  std::filesystem::remove(path);
 }
 
 }  // namespace

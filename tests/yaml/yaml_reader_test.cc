@@ -49,11 +49,26 @@ TEST(YamlReader, RefusesDocumentsThatExpandTooFar) {
     text += "a" + std::to_string(i) + ": &a" + std::to_string(i) + " [*a" + std::to_string(i - 1) +
             ", *a" + std::to_string(i - 1) + "]\n";
   }
+  text += "ablation: {diffusion.samples: *a30}\n";
   try {
     ParseYaml(text, "t.yaml");
     FAIL() << "accepted a billion laughs";
   } catch (const InputError& e) {
     EXPECT_NE(e.message().find("alias expansion"), std::string::npos) << e.what();
+    EXPECT_EQ(e.field().rfind("a", 0), 0u) << e.what();  // the key path where it stopped
+    EXPECT_NE(e.field().find("]["), std::string::npos) << e.what();
+  }
+  // A long list names its key.
+  std::string long_list = "experiment: x\nablation:\n  diffusion.samples: [";
+  for (int i = 0; i < 20001; ++i) long_list += (i == 0 ? "" : ",") + std::to_string(i % 60 + 5);
+  long_list += "]\n";
+  try {
+    ParseYaml(long_list, "t.yaml");
+    FAIL() << "accepted 20001 values";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "ablation.diffusion.samples") << e.what();
+    EXPECT_EQ(e.line(), 3) << e.what();
+    EXPECT_NE(e.message().find("a list of 20001 entries (limit 20000)"), std::string::npos);
   }
   YamlLimits small;
   small.max_list_items = 3;
@@ -66,6 +81,12 @@ TEST(YamlReader, RefusesDocumentsThatExpandTooFar) {
 TEST(YamlReader, SyntaxErrorsDuplicateAndComplexKeys) {
   ExpectYamlError("a: [1, 2\nb: 3\n", 2, "YAML syntax error");
   ExpectYamlError("a: 1\na: 2\n", 2, "key given twice");
+  try {
+    ParseYaml("data:\n  train: x.csv\n  train: y.csv\n", "t.yaml");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "data.train") << e.what();
+  }
   ExpectYamlError("? [1, 2]\n: 3\n", 1, "a key must be a name");
 }
 

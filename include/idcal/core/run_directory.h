@@ -1,19 +1,33 @@
-// Atomic creation of an output directory: files are written into a staging directory beside the
-// final path, which is renamed into place by Commit().
+// Outputs named on the command line, written atomically. An output directory is built in a staging
+// directory beside the final path, which is renamed into place by Commit(); an output file is
+// written to a temporary beside it and renamed. An output directory's missing parents are created,
+// and removed again when it is not completed; an output file's directory must exist.
 #ifndef IDCAL_CORE_RUN_DIRECTORY_H_
 #define IDCAL_CORE_RUN_DIRECTORY_H_
 
 #include <string>
+#include <vector>
 
 namespace idcal {
+
+// Refuses an output file before any work is done: InputError naming `path` when it is a directory,
+// when its directory does not exist or an ancestor is not a directory, when it is the file `input`
+// (if given), or when it exists and force is false.
+void CheckOutputFile(const std::string& path, bool force, const std::string& input = "");
+
+// Writes content to `path` through "<path>.part-<pid>" and a rename (CheckOutputFile's rules with
+// force). On failure the temporary is removed and an InputError names the path and the reason.
+void WriteOutputFile(const std::string& path, const std::string& content);
 
 // Owns a staging directory "<final_path>.tmp-<pid>-<counter>". The final directory appears only at
 // Commit(), complete; if the object is destroyed without Commit() the staging directory is removed.
 class RunDirectory {
  public:
-  // Checks final_path and creates the staging directory (and the parents of final_path). Throws
+  // Checks final_path and creates the staging directory (and the missing parents of final_path,
+  // which are removed again unless the directory is committed, also as failed). Throws
   // InputError naming the path when final_path is a non-empty directory or a non-directory and
-  // force is false; std::filesystem::filesystem_error when the staging directory cannot be created.
+  // force is false, when an existing ancestor is not a directory, or when the staging directory
+  // cannot be created.
   static RunDirectory Create(const std::string& final_path, bool force);
 
   RunDirectory(RunDirectory&& other) noexcept;
@@ -47,12 +61,14 @@ class RunDirectory {
   bool committed() const { return !active_; }
 
  private:
-  RunDirectory(std::string final_path, std::string staging_path, bool force);
+  RunDirectory(std::string final_path, std::string staging_path, bool force,
+               std::vector<std::string> created_parents);
   void RemoveStaging() noexcept;
   void CheckActive(const char* what) const;
 
   std::string final_path_;
   std::string staging_path_;
+  std::vector<std::string> created_parents_;  // outermost first
   bool force_ = false;
   bool active_ = false;  // true while the staging directory is ours and not yet committed
 };

@@ -49,6 +49,11 @@ struct PoseDataset {
   static PoseDataset Concatenate(const PoseDataset& a, const PoseDataset& b);
 };
 
+// A pose id: the whole field an integer (a sign, '+' only before a digit; no spaces, no decimal
+// point). Throws InputError(source, line, field) for an empty, non-integer or out-of-range field.
+long long ParsePoseId(const std::string& text, const std::string& source, int line,
+                      const std::string& field);
+
 }  // namespace idcal
 
 #endif  // IDCAL_DATA_DATASET_H_

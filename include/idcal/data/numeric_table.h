@@ -12,13 +12,15 @@ namespace idcal {
 
 struct NumericColumns {
   std::vector<long long> ids;  // the `id` column, or 1..m when there is none
+  std::vector<int> lines;      // the 1-based line of each row in the file
   Eigen::MatrixXd values;      // m x columns.size(), in the order of `columns`
 };
 
 // The given columns, found by header name in any order (other columns ignored). With
 // exact_header the header must be exactly `columns`. Blank lines are skipped; CRLF is accepted.
-// A missing file, an empty file, a missing column, a wrong field count, a non-finite or
-// non-numeric value or no data rows is an InputError naming the file, line and column.
+// A missing file, a directory, an empty file, a column named twice, a missing column, a wrong
+// field count, a non-finite or non-numeric value, an `id` that is not an integer or repeats an
+// earlier one, or no data rows is an InputError naming the file, line and column.
 NumericColumns ReadNumericColumns(const std::string& path, const std::vector<std::string>& columns,
                                   bool exact_header = false);
 

@@ -75,8 +75,13 @@ struct RobotGeometry {
   bool IsValid(std::string* error) const;
   // alpha used by the MCPC rotation of joint i (0-based).
   double McpcRotationAlpha(int i) const;
-  // Whether a joint vector lies within the limits (with `margin` rad of slack).
-  bool WithinLimits(const Eigen::VectorXd& q, double margin = 0.0) const;
+  // The first joint (0-based) of q beyond its limits by more than `margin` rad (a NaN is beyond),
+  // or -1 when q is within them. q must have NumJoints() entries.
+  int JointOutsideLimits(const Eigen::VectorXd& q, double margin = 0.0) const;
+  // Why `value` is not a valid angle of `joint` (0-based): "q2 = -88.3 rad is beyond the limits
+  // [-6.283, 6.283] rad of shoulder_lift_joint (robot 'ur10')", with a hint about degrees when
+  // |value| > 2 pi.
+  std::string JointLimitMessage(int joint, double value) const;
   // A point given in the flange frame, in the last DH frame (flange applied).
   Eigen::Vector3d FlangeToLast(const Eigen::Vector3d& point) const;
   // The tool point in the last DH frame.

@@ -109,6 +109,8 @@ class CompensationModel {
   const KinematicModel& kinematic_model() const { return *pipeline_->geometry().model(); }
   const Eigen::VectorXd& parameters() const { return pipeline_->geometry().parameters(); }
   const std::string& robot() const { return config().calibration.robot; }
+  // The nominal robot description (names, limits) the bundle was fitted with.
+  const RobotGeometry& robot_geometry() const { return *robot_geometry_; }
   const std::string& learner_name() const { return config().learner.name; }
   const PoseDataset& training_poses() const { return training_; }
   int NumJoints() const { return kinematic_model().NumJoints(); }
@@ -123,6 +125,7 @@ class CompensationModel {
 
   std::shared_ptr<const FittedPipeline> pipeline_;
   PoseDataset training_;
+  std::shared_ptr<const RobotGeometry> robot_geometry_;
   Eigen::VectorXd joint_lower_, joint_upper_;
 };
 

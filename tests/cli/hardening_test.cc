@@ -1,0 +1,274 @@
+// The hardening audit's defects (issue 14), each as a regression test of the command line: hostile
+// configs, output paths, joint inputs, tampered bundles and valid input that must stay accepted.
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "idcal/cli/commands.h"
+#include "test_support.h"
+
+namespace idcal {
+namespace {
+
+namespace fs = std::filesystem;
+using testing_util::kUr10Data;
+
+class Hardening : public testing_util::CliTestBase {
+ protected:
+  // One small bundle for the whole suite (fitting is the slow part).
+  static void SetUpTestSuite() {
+    suite_dir_ = fs::temp_directory_path() / ("idcal_hardening_" + std::to_string(::getpid()));
+    fs::remove_all(suite_dir_);
+    fs::create_directories(suite_dir_);
+    std::ofstream(suite_dir_ / "config.yaml") << SmallConfig(kUr10Data);
+    std::ostringstream out, err;
+    ASSERT_EQ(cli::Main({"fit", (suite_dir_ / "config.yaml").string(), "--out",
+                         (suite_dir_ / "bundle").string()},
+                        out, err),
+              0)
+        << err.str();
+  }
+  static void TearDownTestSuite() { fs::remove_all(suite_dir_); }
+
+  static std::string SmallConfig(const std::string& data) {
+    return "experiment: small\ndata: {train: " + data +
+           "}\ncalibration: {model: mdh}\ndiffusion: {samples: 20}\n"
+           "learners: [{name: gbdt, n_estimators: 20}]\n";
+  }
+  static std::string Bundle() { return (suite_dir_ / "bundle").string(); }
+
+  // The first `rows` poses of the shipped data with columns q1..q6 and an id, transformed.
+  std::string JointsFile(const std::string& name, int rows,
+                         const std::function<std::string(int, const std::string&)>& id,
+                         double scale = 1.0, double offset = 0.0) {
+    std::ifstream in(kUr10Data);
+    std::string line;
+    std::getline(in, line);
+    std::string text = "id,q1,q2,q3,q4,q5,q6\n";
+    for (int r = 0; r < rows && std::getline(in, line); ++r) {
+      std::stringstream cells(line);
+      std::string cell, original_id;
+      std::getline(cells, original_id, ',');
+      text += id(r, original_id);
+      for (int j = 0; j < 6 && std::getline(cells, cell, ','); ++j) {
+        char b[40];
+        std::snprintf(b, sizeof(b), ",%.17g", std::stod(cell) * scale + offset);
+        text += b;
+      }
+      text += "\n";
+    }
+    return Write(name, text);
+  }
+  std::string Joints(const std::string& name, double scale = 1.0, double offset = 0.0) {
+    return JointsFile(name, 5, [](int, const std::string& id) { return id; }, scale, offset);
+  }
+
+  // Runs `args`, expects exit 2 and an error holding every fragment.
+  void ExpectBadInput(const std::vector<std::string>& args,
+                      const std::vector<std::string>& fragments) {
+    EXPECT_EQ(Run(args), 2) << err_.str();
+    for (const std::string& f : fragments) {
+      EXPECT_NE(err_.str().find(f), std::string::npos) << "want '" << f << "' in " << err_.str();
+    }
+  }
+
+  std::set<std::string> Entries(const fs::path& dir) const {
+    std::set<std::string> names;
+    for (const auto& e : fs::directory_iterator(dir)) names.insert(e.path().filename().string());
+    return names;
+  }
+
+  static fs::path suite_dir_;
+};
+
+fs::path Hardening::suite_dir_;
+
+TEST_F(Hardening, AliasExpansionAndLongAxesAreRefusedNamingTheKey) {
+  std::string laughs = "experiment: bl\na0: &a0 [5, 5, 5, 5, 5, 5, 5, 5, 5, 5]\n";
+  for (int i = 1; i <= 8; ++i) {
+    laughs += "a" + std::to_string(i) + ": &a" + std::to_string(i) + " [";
+    for (int k = 0; k < 10; ++k) laughs += (k ? ", *a" : "*a") + std::to_string(i - 1);
+    laughs += "]\n";
+  }
+  laughs += "ablation: {diffusion.samples: *a8}\n";
+  ExpectBadInput({"config", "--check", Write("laughs.yaml", laughs)},
+                 {"laughs.yaml:", "alias expansion", "field 'a"});
+  std::string axis = "experiment: big\nablation:\n  diffusion.samples: [";
+  for (int i = 0; i < 200000; ++i) axis += (i ? "," : "") + std::to_string(5 + i % 60);
+  axis += "]\n";
+  ExpectBadInput({"config", "--check", Write("axis.yaml", axis)},
+                 {"axis.yaml:3: field 'ablation.diffusion.samples'",
+                  "200000 entries (limit 20000)"});
+  ExpectBadInput({"run", Write("axis2.yaml", axis), "--out", (dir_ / "r").string()},
+                 {"ablation.diffusion.samples"});
+  // Below the list limit, the cell limit.
+  std::string cells = "experiment: cells\nablation:\n  diffusion.samples: [";
+  for (int i = 0; i < 15000; ++i) cells += (i ? "," : "") + std::to_string(5 + i % 60);
+  ExpectBadInput({"config", "--check", Write("cells.yaml", cells + "]\n")},
+                 {"cells.yaml:3: field 'ablation.diffusion.samples'", "more than 10000 cells"});
+  EXPECT_FALSE(fs::exists(dir_ / "r"));
+}
+
+TEST_F(Hardening, ExperimentNamesCannotLeaveTheResultsDirectory) {
+  const std::string config = Write("c.yaml", SmallConfig(kUr10Data));
+  for (const std::string name : {"..", ".", ".hidden"}) {
+    ExpectBadInput({"config", "--check", config, "--set", "experiment=" + name},
+                   {"'--set experiment'", "may not be '.' or '..' or start with '.'"});
+    ExpectBadInput({"run", config, "--set", "experiment=" + name}, {"'--set experiment'"});
+  }
+}
+
+TEST_F(Hardening, FitOnDataItCannotUseIsBadInputNamingTheFile) {
+  std::ifstream in(kUr10Data);
+  std::string header, first;
+  std::getline(in, header);
+  std::getline(in, first);
+  const std::string one = Write("one.csv", header + "\n" + first + "\n");
+  ExpectBadInput({"fit", Write("one.yaml", SmallConfig(one)), "--out", (dir_ / "b").string()},
+                 {"one.yaml:", "field 'diffusion.enabled'", "1 pose(s)"});
+  // Five joint columns for a six-joint robot.
+  std::string five = "id,q1,q2,q3,q4,q5,meas_x,meas_y,meas_z\n";
+  for (int i = 1; i <= 10; ++i) {
+    five += std::to_string(i) + ",0.1,-1.2,1.1,-1.4,0." + std::to_string(i) + ",-600,200,900\n";
+  }
+  ExpectBadInput({"fit", Write("five.yaml", SmallConfig(Write("five.csv", five))), "--out",
+                  (dir_ / "b").string()},
+                 {"five.csv:1: field 'q5'", "data have 5 joints, robot 'ur10' has 6"});
+  EXPECT_FALSE(fs::exists(dir_ / "b"));
+}
+
+TEST_F(Hardening, OutputPathsUnderAFileOrWithoutADirectoryAreBadInput) {
+  const std::string file = Write("afile", "x");
+  const std::string joints = Joints("j.csv");
+  ExpectBadInput({"calibrate", "--train", kUr10Data, "--model", "dh", "--out", file + "/x"},
+                 {"'" + file + "' is not a directory"});
+  ExpectBadInput({"predict", "--model", Bundle(), "--joints", joints, "--out", file + "/x.csv"},
+                 {"'" + file + "' is not a directory"});
+  ExpectBadInput({"export", "--model", Bundle(), "--format", "urdf", "--out", file + "/x.urdf"},
+                 {"'" + file + "' is not a directory"});
+  ExpectBadInput({"predict", "--model", Bundle(), "--joints", joints, "--out",
+                  (dir_ / "no" / "x.csv").string()},
+                 {"directory '" + (dir_ / "no").string() + "' does not exist"});
+  ExpectBadInput({"export", "--model", Bundle(), "--format", "urdf", "--out",
+                  (dir_ / "no" / "x.urdf").string()},
+                 {"does not exist"});
+  // predict --force onto a directory: refused, no DIR.part left.
+  fs::create_directories(dir_ / "pdir");
+  ExpectBadInput({"predict", "--model", Bundle(), "--joints", joints, "--out",
+                  (dir_ / "pdir").string(), "--force"},
+                 {"is a directory"});
+  // A deep new --out of a calibration that fails: no new directories are left.
+  ExpectBadInput({"calibrate", "--train", kUr10Data, "--model", "dh", "--set",
+                  "calibration.max_pose_error=0.01", "--out", (dir_ / "n1" / "n2" / "out").string()},
+                 {"max_pose_error"});
+  EXPECT_EQ(Entries(dir_), (std::set<std::string>{"afile", "j.csv", "pdir"}));
+}
+
+TEST_F(Hardening, JointInputsFollowTheTrainingLoadersRules) {
+  const std::string out = (dir_ / "p.csv").string();
+  const auto predict = [&](const std::string& joints) {
+    return std::vector<std::string>{"predict", "--model", Bundle(), "--joints", joints, "--out",
+                                    out, "--force"};
+  };
+  ExpectBadInput(predict(JointsFile("dup.csv", 3, [](int, const std::string&) { return "1"; })),
+                 {"dup.csv:3: field 'id'", "duplicate id 1 (first on line 2)"});
+  ExpectBadInput(
+      predict(JointsFile("frac.csv", 3, [](int r, const std::string&) {
+        return std::to_string(r) + ".5";
+      })),
+      {"frac.csv:2: field 'id'", "not an integer: '0.5'"});
+  ExpectBadInput(predict(Joints("deg.csv", 57.29577951308232)),
+                 {"deg.csv:2: field 'q1'", "shoulder_pan_joint", "degrees"});
+  // Within 2 pi but beyond the UR10's elbow limit (+-pi).
+  ExpectBadInput(predict(Joints("far.csv", 1.0, 7.0)), {"far.csv:2: field 'q3'", "elbow_joint"});
+  EXPECT_FALSE(fs::exists(out));
+  // Blank lines are fine.
+  std::ifstream in(Joints("ok.csv"));
+  std::string text, line;
+  while (std::getline(in, line)) text += line + "\n\n";
+  EXPECT_EQ(Run(predict(Write("blank.csv", text))), 0) << err_.str();
+  // compensate checks its seeds the same way.
+  Write("t.csv", "id,x,y,z\n1,-672.3,234.9,914.0\n");
+  ExpectBadInput({"compensate", "--model", Bundle(), "--targets", (dir_ / "t.csv").string(),
+                  "--seed-joints",
+                  JointsFile("seed.csv", 1, [](int, const std::string& id) { return id; },
+                             57.29577951308232),
+                  "--out", (dir_ / "c.csv").string()},
+                 {"seed.csv:2: field 'q1'", "degrees"});
+}
+
+TEST_F(Hardening, ABundleThatIsNotTheOneFitWroteIsRefused) {
+  const fs::path other = dir_ / "other";
+  std::ifstream in(kUr10Data);
+  std::string text, line;
+  for (int r = 0; r <= 40 && std::getline(in, line); ++r) text += line + "\n";
+  ASSERT_EQ(Run({"fit", Write("o.yaml", SmallConfig(Write("forty.csv", text))), "--out",
+                 other.string()}),
+            0)
+      << err_.str();
+  const std::string joints = Joints("j.csv");
+  const auto tampered = [&](const std::string& name,
+                            const std::function<void(const fs::path&)>& edit) {
+    const fs::path copy = dir_ / name;
+    fs::copy(Bundle(), copy, fs::copy_options::recursive);
+    edit(copy);
+    return std::vector<std::string>{"predict", "--model", copy.string(), "--joints", joints,
+                                    "--out", (dir_ / "p.csv").string(), "--force"};
+  };
+  const auto replace = [](const fs::path& file, const std::string& from, const std::string& to) {
+    std::string s = testing_util::ScratchDirTest::Slurp(file);
+    const size_t at = s.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    s.replace(at, from.size(), to);
+    std::ofstream(file, std::ios::binary) << s;
+  };
+  ExpectBadInput(tampered("robot", [&](const fs::path& b) {
+                   replace(b / "bundle.json", "\"name\": \"ur10\"", "\"name\": \"ur10e\"");
+                 }),
+                 {"bundle.json", "field 'digest'"});
+  ExpectBadInput(tampered("learner", [&](const fs::path& b) {
+                   replace(b / "bundle.json", "\"n_estimators\": 20", "\"n_estimators\": 21");
+                 }),
+                 {"bundle.json", "field 'digest'"});
+  ExpectBadInput(tampered("kinematics", [&](const fs::path& b) {
+                   replace(b / "bundle.json", "\"model\": \"mdh\"", "\"model\": \"dh\"");
+                 }),
+                 {"bundle.json"});
+  ExpectBadInput(tampered("swapped", [&](const fs::path& b) {
+                   fs::copy_file(other / "training_poses.csv", b / "training_poses.csv",
+                                 fs::copy_options::overwrite_existing);
+                 }),
+                 {"training_poses.csv", "from another bundle"});
+  EXPECT_FALSE(fs::exists(dir_ / "p.csv"));
+}
+
+TEST_F(Hardening, ConfigErrorsAboutTheDataNameTheConfigLineAndKey) {
+  const std::string missing = Write("m.yaml", "experiment: m\ndata:\n  train: /nonexistent/x.csv\n");
+  ExpectBadInput({"run", missing, "--out", (dir_ / "r").string()},
+                 {"m.yaml:3: field 'data.train'", "/nonexistent/x.csv: cannot open file"});
+  const std::string big = Write("big.yaml", "experiment: b\ndata: {train: " + kUr10Data +
+                                                "}\nsplit:\n  train_size: 600\n");
+  ExpectBadInput({"run", big, "--out", (dir_ / "r").string()},
+                 {"big.yaml:4: field 'split.train_size'", "60 poses"});
+  EXPECT_FALSE(fs::exists(dir_ / "r"));
+}
+
+TEST_F(Hardening, AnchorsNullsAndBlankLinesStayValid) {
+  const std::string config = Write(
+      "a.yaml", "experiment: a\ndata: {train: " + kUr10Data + ", test: null, dialect: null}\n"
+                "calibration: {model: mdh, tool_point: null}\n"
+                "diffusion: {mu: &mu [0.99], samples: 20}\n"
+                "learners:\n  - &g {name: gbdt, n_estimators: 10}\n"
+                "ablation:\n  diffusion.mu: [*mu, [0.9]]\n  learner: gbdt\n");
+  EXPECT_EQ(Run({"config", "--check", config}), 0) << err_.str();
+}
+
+}  // namespace
+}  // namespace idcal
