@@ -9,6 +9,7 @@ add_library(idcal_core
   core/hash.cc
   core/json_writer.cc
   core/run_directory.cc
+  core/input_limits.cc
   core/random.cc
   core/error_stats.cc
   core/params.cc

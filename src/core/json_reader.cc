@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "idcal/core/error.h"
+#include "idcal/core/input_limits.h"
 
 namespace idcal {
 namespace {
@@ -232,12 +233,7 @@ ConfigNode ParseJson(const std::string& text, const std::string& source) {
 }
 
 ConfigNode ReadJsonFile(const std::string& path) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) throw InputError(path, 0, "", "cannot open file");
-  std::stringstream text;
-  text << file.rdbuf();
-  if (file.bad()) throw InputError(path, 0, "", "cannot read file");
-  return ParseJson(text.str(), path);
+  return ParseJson(ReadTextFile(path, kMaxTextFileBytes, "JSON file"), path);
 }
 
 }  // namespace idcal

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "idcal/core/error.h"
+#include "idcal/core/input_limits.h"
 
 namespace idcal {
 namespace {
@@ -88,6 +89,7 @@ class PoseCsvParser {
       if (!line.empty() && line.back() == '\r') line.pop_back();
       if (Trim(line).empty()) continue;
       fields = SplitFields(line);
+      CheckTableLine(source_, line_number_, line.size(), fields.size());
       return true;
     }
     return false;

@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "idcal/core/error.h"
+#include "idcal/core/input_limits.h"
 #include "idcal/data/dialect.h"
 
 namespace idcal {
@@ -110,6 +111,7 @@ class DialectReader {
       if (trimmed.empty()) continue;
       if (!dialect_.comment.empty() && trimmed.rfind(dialect_.comment, 0) == 0) continue;
       Split(line, fields);
+      CheckTableLine(source_, line_, line.size(), fields->size());
       return true;
     }
     return false;

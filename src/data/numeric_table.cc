@@ -8,6 +8,7 @@
 #include <unordered_map>
 
 #include "idcal/core/error.h"
+#include "idcal/core/input_limits.h"
 #include "idcal/data/dataset.h"
 
 namespace idcal {
@@ -40,6 +41,7 @@ NumericColumns ReadNumericColumns(const std::string& path, const std::vector<std
   if (!std::getline(in, line)) throw InputError(path, 0, "", "file is empty");
   if (line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // a UTF-8 byte order mark
   const std::vector<std::string> header = SplitLine(line);
+  CheckTableLine(path, 1, line.size(), header.size());
   if (exact_header && header != columns) {
     std::string want;
     for (const std::string& c : columns) want += (want.empty() ? "" : ",") + c;
@@ -68,6 +70,7 @@ NumericColumns ReadNumericColumns(const std::string& path, const std::vector<std
   std::unordered_map<long long, int> line_of_id;
   for (int number = 2; std::getline(in, line); ++number) {
     const std::vector<std::string> cells = SplitLine(line);
+    CheckTableLine(path, number, line.size(), cells.size());
     if (cells.empty()) continue;
     if (cells.size() != header.size()) {
       throw InputError(path, number, "", "expected " + std::to_string(header.size()) +

@@ -10,6 +10,7 @@
 #include "idcal/calibration/calibration_yaml.h"
 #include "idcal/core/error.h"
 #include "idcal/core/hash.h"
+#include "idcal/core/input_limits.h"
 #include "idcal/core/json_reader.h"
 #include "idcal/core/run_directory.h"
 #include "idcal/data/csv_reader.h"
@@ -36,11 +37,10 @@ std::vector<std::string> JointNames(int n) {
 }
 
 std::string ReadBytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, "", "cannot open file (bundle incomplete?)");
-  std::stringstream bytes;
-  bytes << in.rdbuf();
-  return bytes.str();
+  if (!std::filesystem::exists(path)) {
+    throw InputError(path, 0, "", "cannot open file (bundle incomplete?)");
+  }
+  return ReadTextFile(path, kMaxBundleFileBytes, "bundle file");
 }
 
 ConfigNode Integer(long long v) { return ConfigNode::Scalar(std::to_string(v)); }

@@ -17,6 +17,7 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include "idcal/core/error.h"
+#include "idcal/core/input_limits.h"
 #include "idcal/kinematics/chain_to_dh.h"
 #include "idcal/kinematics/joint_chain.h"
 #include "xml_outline.h"
@@ -323,16 +324,8 @@ RobotGeometry ParseUrdfRobot(const std::string& xml_text, const std::string& sou
 
 RobotGeometry ReadUrdfRobot(const std::string& path, const std::string& base_link,
                             const std::string& tip_link) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
-    throw InputError(path, 0, "", "is a directory, not a URDF file");
-  }
-  std::ifstream file(path, std::ios::binary);
-  if (!file) throw InputError(path, 0, "", "cannot open file");
-  std::ostringstream text;
-  text << file.rdbuf();
-  if (file.bad()) throw InputError(path, 0, "", "cannot read file");
-  return ParseUrdfRobot(text.str(), path, base_link, tip_link);
+  return ParseUrdfRobot(ReadTextFile(path, kMaxTextFileBytes, "URDF file"), path, base_link,
+                        tip_link);
 }
 
 }  // namespace idcal

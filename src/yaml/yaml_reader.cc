@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "idcal/core/error.h"
+#include "idcal/core/input_limits.h"
 
 namespace idcal {
 namespace {
@@ -110,16 +111,7 @@ ConfigNode ParseYaml(const std::string& text, const std::string& source, const Y
 }
 
 ConfigNode ReadYamlFile(const std::string& path, const YamlLimits& limits) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
-    throw InputError(path, 0, "", "is a directory, not a YAML file");
-  }
-  std::ifstream file(path, std::ios::binary);
-  if (!file) throw InputError(path, 0, "", "cannot open file");
-  std::stringstream text;
-  text << file.rdbuf();
-  if (file.bad()) throw InputError(path, 0, "", "cannot read file");
-  return ParseYaml(text.str(), path, limits);
+  return ParseYaml(ReadTextFile(path, kMaxTextFileBytes, "YAML file"), path, limits);
 }
 
 }  // namespace idcal

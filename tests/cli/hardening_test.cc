@@ -270,5 +270,19 @@ TEST_F(Hardening, AnchorsNullsAndBlankLinesStayValid) {
   EXPECT_EQ(Run({"config", "--check", config}), 0) << err_.str();
 }
 
+TEST_F(Hardening, InputLimitsAreEnforcedNamingTheFileAndLimit) {
+  ExpectBadInput({"calibrate", "--train", Write("long.csv", std::string(2 << 20, 'a') + "\n"),
+                  "--model", "dh", "--out", (dir_ / "o").string()},
+                 {"long.csv:1: a line of 2097152 bytes (limit 1048576)"});
+  std::string wide = "id";
+  for (int c = 0; c < 5000; ++c) wide += ",c" + std::to_string(c);
+  ExpectBadInput({"predict", "--model", Bundle(), "--joints", Write("wide.csv", wide + "\n"),
+                  "--out", (dir_ / "p.csv").string()},
+                 {"wide.csv:1: 5001 fields (limit 4096)"});
+  ExpectBadInput({"config", "--check", Write("huge.yaml", "# " + std::string(17 << 20, 'x'))},
+                 {"huge.yaml: a YAML file of", "(limit 16777216)"});
+  EXPECT_EQ(Entries(dir_), (std::set<std::string>{"long.csv", "wide.csv", "huge.yaml"}));
+}
+
 }  // namespace
 }  // namespace idcal
