@@ -113,7 +113,23 @@ int RunFit(const std::vector<std::string>& input, std::ostream& out) {
   const std::string start = UtcTimestamp();
   // The first model and learner of the experiment, exactly as `idcal run` evaluates it.
   const CompensationModel model = CompensationModel::Fit(config.Pipeline(0, 0), data);
+  // A bundle is written only when it predicts finite positions on its own training poses ...
+  const Eigen::MatrixXd fitted = model.PredictCompensated(data.q);
+  for (Eigen::Index i = 0; i < fitted.rows(); ++i) {
+    if (!fitted.row(i).allFinite()) {
+      config.Fail("learners", "the fitted pipeline (" + model.kinematic_model().Name() + " + " +
+                                  model.learner_name() + ") predicts a non-finite position for "
+                                  "training pose " + std::to_string(data.ids[i]) +
+                                  ": the learner's settings overflow; nothing was written");
+    }
+  }
   model.Save(&run);
+  // ... and loads back, verified, reproducing its check rows (CompensationModel::Load).
+  try {
+    CompensationModel::Load(run.staging_path());
+  } catch (const InputError& e) {
+    throw std::runtime_error(std::string("the bundle just fitted does not load back: ") + e.what());
+  }
   run.WriteFile("config.resolved.yaml", ResolvedConfigYaml(config));
   std::string command_line = "idcal fit " + config_path;
   for (const ConfigOverride& o : overrides) command_line += " --set " + o.path + "=" + o.value;
@@ -178,8 +194,9 @@ int RunCompensate(const std::vector<std::string>& args, std::ostream& out) {
   FlagSet flags("compensate",
                 "For each wanted target (x, y, z in mm, in --frame) the joint command whose predicted\n"
                 "true position (calibrated FK + residual model) reaches it, and the Cartesian target\n"
-                "to send to a controller that uses nominal kinematics. Rows that fail say why in\n"
-                "`status` (unreachable, singular, not_converged).");
+                "to send to a controller that uses nominal kinematics. Joints stay within the robot's\n"
+                "limits. Rows that fail say why in `status` (unreachable, singular, not_converged)\n"
+                "and leave the joints and the nominal target empty.");
   flags.Add({"model", "DIR", "model bundle (idcal fit)", "", true})
       .Add({"targets", "FILE", "CSV with x, y, z [mm] (and optionally id)", "", true})
       .Add({"seed-joints", "FILE", "CSV with q1..qn per target to start from (default: the "
@@ -227,12 +244,17 @@ int RunCompensate(const std::vector<std::string>& args, std::ostream& out) {
     const CompensationPrediction at = model.Predict(r.q);
     const std::string outside = model.Extrapolation(r.q, extrapolation, &at);
     if (!outside.empty()) ++flagged;
+    // A row that failed carries no command a controller could send: no joints, no nominal target
+    // (predicted_* and error_mm say where the search stopped).
+    const bool ok = r.status == "ok";
+    const auto command = [&](double v) { return ok ? FormatNumber(v) : std::string(); };
     csv << targets.ids[i];
-    for (int j = 0; j < r.q.size(); ++j) csv << "," << FormatNumber(r.q(j));
+    for (int j = 0; j < r.q.size(); ++j) csv << "," << command(r.q(j));
     const Eigen::Vector3d predicted = model.BaseToFrame(r.predicted, frame);
-    csv << "," << FormatNumber(predicted(0)) << "," << FormatNumber(predicted(1)) << "," << FormatNumber(predicted(2)) << ","
-        << FormatNumber(r.error_mm) << "," << r.iterations << "," << r.status << "," << FormatNumber(r.nominal_target(0))
-        << "," << FormatNumber(r.nominal_target(1)) << "," << FormatNumber(r.nominal_target(2)) << ","
+    csv << "," << FormatNumber(predicted(0)) << "," << FormatNumber(predicted(1)) << ","
+        << FormatNumber(predicted(2)) << "," << FormatNumber(r.error_mm) << "," << r.iterations
+        << "," << r.status << "," << command(r.nominal_target(0)) << ","
+        << command(r.nominal_target(1)) << "," << command(r.nominal_target(2)) << ","
         << CsvText(outside) << "\n";
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -36,7 +36,12 @@ int RunRun(const std::vector<std::string>& input, std::ostream& out) {
                 "diffusion, tuning and ablations under a leak-free protocol; writes a new run\n"
                 "directory (results/<experiment>/<UTC time>/ unless --out) with the resolved\n"
                 "config, provenance, metrics.json, per-split results, predictions, tables and\n"
-                "figures. 'idcal config --describe' lists every key.");
+                "figures. 'idcal config --describe' lists every key.\n\n"
+                "The directory is built as DIR.tmp-PID-N and renamed into place when complete;\n"
+                "DIR.lock claims DIR meanwhile, so a second run to the same DIR is refused at once.\n"
+                "A failed run is kept as DIR.failed-PID-N. A run killed by SIGTERM or SIGKILL leaves\n"
+                "DIR.tmp-PID-N and DIR.lock behind; the next run to the same DIR removes them once\n"
+                "that process is gone.");
   flags.Add({"config", "FILE", "experiment config (also accepted as the first argument)", ""})
       .Add({"out", "DIR", "run directory (must not exist or be empty unless --force)", ""})
       .Add({"force", "", "replace DIR if it is not empty", ""})

@@ -1,5 +1,7 @@
 #include "idcal/core/run_directory.h"
 
+#include <fcntl.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -84,6 +86,71 @@ void RemoveCreated(const std::vector<std::string>& created) noexcept {
   }
 }
 
+// Whether process `pid` exists (a process of another user counts).
+bool ProcessAlive(long pid) {
+  return pid > 0 && (::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM);
+}
+
+// The process id in "<stem>.tmp-<pid>-<n>" or "<stem>.lock" contents, or -1.
+long ParsePid(const std::string& text) {
+  if (text.empty() || text.size() > 12) return -1;
+  long pid = 0;
+  for (const char c : text) {
+    if (c < '0' || c > '9') return -1;
+    pid = pid * 10 + (c - '0');
+  }
+  return pid;
+}
+
+// Removes the staging directories "<target>.tmp-<pid>-<n>" of processes that no longer run (a
+// run killed by SIGKILL cannot remove its own).
+void RemoveStaleStaging(const fs::path& target) {
+  const fs::path parent = target.parent_path().empty() ? fs::path(".") : target.parent_path();
+  const std::string prefix = target.filename().string() + ".tmp-";
+  std::error_code ec;
+  for (fs::directory_iterator it(parent, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.compare(0, prefix.size(), prefix) != 0) continue;
+    const size_t dash = name.find('-', prefix.size());
+    if (dash == std::string::npos) continue;
+    const long pid = ParsePid(name.substr(prefix.size(), dash - prefix.size()));
+    if (pid > 0 && !ProcessAlive(pid)) {
+      std::error_code remove_ec;
+      fs::remove_all(it->path(), remove_ec);
+    }
+  }
+}
+
+// Claims "<target>.lock" for this process: created exclusively with our pid in it. A lock whose
+// process is gone is taken over; one held by a live process is an InputError, raised before any
+// work is done.
+std::string ClaimLock(const std::string& target) {
+  const std::string lock = target + ".lock";
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    const int fd = ::open(lock.c_str(), O_WRONLY | O_CREAT | O_EXCL, 0644);
+    if (fd >= 0) {
+      const std::string pid = std::to_string(::getpid());
+      const bool written = ::write(fd, pid.data(), pid.size()) == static_cast<ssize_t>(pid.size());
+      ::close(fd);
+      if (written) return lock;
+      ::unlink(lock.c_str());
+      break;
+    }
+    if (errno != EEXIST) break;
+    std::ifstream in(lock);
+    std::string text;
+    std::getline(in, text);
+    const long holder = ParsePid(text);
+    if (holder > 0 && ProcessAlive(holder)) {
+      throw InputError(target, 0, "",
+                       "an idcal process (pid " + text + ") is already writing this output directory");
+    }
+    ::unlink(lock.c_str());  // stale: its process is gone
+  }
+  throw InputError(target, 0, "", "cannot create the lock file '" + lock + "': " +
+                                      std::strerror(errno));
+}
+
 // The InputError raised when final_path may not be replaced.
 InputError OccupiedError(const std::string& final_path) {
   return InputError(final_path, 0, "",
@@ -142,15 +209,26 @@ RunDirectory RunDirectory::Create(const std::string& final_path, bool force) {
     }
   }
   std::vector<std::string> created = CreateParents(target, "output directory");
+  std::string lock;
+  try {
+    lock = ClaimLock(target);
+  } catch (...) {
+    RemoveCreated(created);
+    throw;
+  }
+  RemoveStaleStaging(target);
   // create_directory returns false when the name is taken, so pick the next counter value.
   const std::string prefix = target + ".tmp-" + std::to_string(::getpid()) + "-";
   for (;;) {
     std::string staging = prefix + std::to_string(staging_counter++);
     std::error_code ec;
     if (fs::create_directory(staging, ec)) {
-      return RunDirectory(target, std::move(staging), force, std::move(created));
+      RunDirectory run(target, std::move(staging), force, std::move(created));
+      run.lock_path_ = lock;
+      return run;
     }
     if (ec) {
+      ::unlink(lock.c_str());
       RemoveCreated(created);
       throw InputError(target, 0, "", "cannot create the output directory: " + ec.message());
     }
@@ -169,6 +247,7 @@ RunDirectory::RunDirectory(RunDirectory&& other) noexcept
     : final_path_(std::move(other.final_path_)),
       staging_path_(std::move(other.staging_path_)),
       created_parents_(std::move(other.created_parents_)),
+      lock_path_(std::move(other.lock_path_)),
       force_(other.force_),
       active_(other.active_) {
   other.active_ = false;
@@ -180,6 +259,7 @@ RunDirectory& RunDirectory::operator=(RunDirectory&& other) noexcept {
     final_path_ = std::move(other.final_path_);
     staging_path_ = std::move(other.staging_path_);
     created_parents_ = std::move(other.created_parents_);
+    lock_path_ = std::move(other.lock_path_);
     force_ = other.force_;
     active_ = other.active_;
     other.active_ = false;
@@ -193,8 +273,14 @@ void RunDirectory::RemoveStaging() noexcept {
   if (!active_) return;
   std::error_code ec;
   fs::remove_all(staging_path_, ec);
+  ReleaseLock();
   RemoveCreated(created_parents_);
   active_ = false;
+}
+
+void RunDirectory::ReleaseLock() noexcept {
+  if (!lock_path_.empty()) ::unlink(lock_path_.c_str());
+  lock_path_.clear();
 }
 
 void RunDirectory::CheckActive(const char* what) const {
@@ -248,6 +334,7 @@ void RunDirectory::Commit() {
                                ec);
   }
   active_ = false;
+  ReleaseLock();
   if (!old_path.empty()) fs::remove_all(old_path, ec);
 }
 
@@ -263,6 +350,7 @@ std::string RunDirectory::CommitAsFailed(const std::string& message) noexcept {
       fs::rename(staging_path_, target, ec);
       if (ec) break;
       active_ = false;
+      ReleaseLock();
       return target;
     }
   } catch (...) {

@@ -1,9 +1,26 @@
 // Compensation: the joint command whose predicted true position reaches a Cartesian target.
+#include <algorithm>
+#include <cmath>
+
 #include <Eigen/SVD>
 
 #include "idcal/pipeline/compensation_model.h"
 
 namespace idcal {
+namespace {
+
+// q moved into the robot's joint limits: a joint beyond a limit turns by a full revolution when
+// that brings it inside (the same pose), otherwise it stops at the limit.
+void KeepWithinLimits(const RobotGeometry& robot, Eigen::VectorXd* q) {
+  for (int j = 0; j < robot.NumJoints(); ++j) {
+    double& v = (*q)(j);
+    if (v > robot.upper[j] && v - 2 * M_PI >= robot.lower[j]) v -= 2 * M_PI;
+    if (v < robot.lower[j] && v + 2 * M_PI <= robot.upper[j]) v += 2 * M_PI;
+    v = std::min(std::max(v, robot.lower[j]), robot.upper[j]);
+  }
+}
+
+}  // namespace
 
 CompensationResult CompensationModel::Compensate(const Eigen::Vector3d& target,
                                                  const Eigen::VectorXd& seed,
@@ -11,8 +28,10 @@ CompensationResult CompensationModel::Compensate(const Eigen::Vector3d& target,
   const KinematicModel& model = kinematic_model();
   const Eigen::VectorXd& params = parameters();
   const int n = model.NumJoints();
+  const RobotGeometry& robot = robot_geometry();
   CompensationResult result;
   result.q = seed;
+  KeepWithinLimits(robot, &result.q);
   result.status = "not_converged";
   const auto predicted = [&](const Eigen::VectorXd& q) { return Predict(q).compensated; };
   for (int outer = 0; outer < options.max_outer_iterations; ++outer) {
@@ -47,10 +66,11 @@ CompensationResult CompensationModel::Compensate(const Eigen::Vector3d& target,
       const double max_step = 0.2;  // rad
       if (step.cwiseAbs().maxCoeff() > max_step) step *= max_step / step.cwiseAbs().maxCoeff();
       result.q += step;
+      KeepWithinLimits(robot, &result.q);
     }
     result.predicted = predicted(result.q);
     result.error_mm = (result.predicted - target).norm();
-    if (result.error_mm <= options.tolerance_mm) {
+    if (result.error_mm <= options.tolerance_mm && robot.JointOutsideLimits(result.q) < 0) {
       result.status = "ok";
       break;
     }

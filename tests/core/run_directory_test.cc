@@ -247,7 +247,7 @@ TEST_F(RunDirectoryTest, TrailingSlashNamesTheSameDirectory) {
 
 TEST_F(RunDirectoryTest, StagingNamesAreDistinctAndMoveTransfersOwnership) {
   const fs::path final_path = root_ / "run";
-  RunDirectory first = RunDirectory::Create(final_path.string(), false);
+  RunDirectory first = RunDirectory::Create((root_ / "other").string(), false);
   RunDirectory second = RunDirectory::Create(final_path.string(), false);
   EXPECT_NE(first.staging_path(), second.staging_path());
   const std::string first_staging = first.staging_path();
@@ -261,7 +261,33 @@ TEST_F(RunDirectoryTest, StagingNamesAreDistinctAndMoveTransfersOwnership) {
   moved.WriteFile("x", "y");
   moved.Commit();
   EXPECT_EQ(ReadAll(final_path / "x"), "y");
-  EXPECT_EQ(RootEntries(), std::vector<std::string>{"run"});
+  EXPECT_EQ(RootEntries(), std::vector<std::string>{"run"});  // both locks released
+}
+
+TEST_F(RunDirectoryTest, APathBeingWrittenIsClaimedAndStaleClaimsAreCleared) {
+  const fs::path final_path = root_ / "run";
+  {
+    RunDirectory first = RunDirectory::Create(final_path.string(), false);
+    EXPECT_TRUE(fs::exists(root_ / "run.lock"));
+    try {
+      RunDirectory::Create(final_path.string(), true);
+      FAIL() << "a second writer was let in";
+    } catch (const InputError& e) {
+      EXPECT_NE(e.message().find("is already writing this output directory"), std::string::npos)
+          << e.what();
+    }
+  }
+  EXPECT_TRUE(RootEntries().empty());
+  // What a run killed by SIGKILL leaves: its lock and its staging directory. A process id that
+  // cannot exist stands for the dead process (pid_max is at most 2^22).
+  const std::string dead = "99999999";
+  WriteText(root_ / "run.lock", dead);
+  fs::create_directories(root_ / ("run.tmp-" + dead + "-0") / "sub");
+  fs::create_directories(root_ / ("run.tmp-" + std::to_string(::getpid()) + "x"));  // not ours
+  RunDirectory again = RunDirectory::Create(final_path.string(), false);
+  again.Commit();
+  EXPECT_EQ(RootEntries(),
+            (std::vector<std::string>{"run", "run.tmp-" + std::to_string(::getpid()) + "x"}));
 }
 
 TEST_F(RunDirectoryTest, WriteFailureThrowsRuntimeError) {

@@ -21,6 +21,10 @@ void WriteOutputFile(const std::string& path, const std::string& content);
 
 // Owns a staging directory "<final_path>.tmp-<pid>-<counter>". The final directory appears only at
 // Commit(), complete; if the object is destroyed without Commit() the staging directory is removed.
+// While it lives, "<final_path>.lock" (holding the process id) claims the final path: a second
+// process creating the same path is refused at once. A process killed by SIGKILL leaves its staging
+// directory and lock behind; the next Create() of the same path removes both once that process is
+// gone.
 class RunDirectory {
  public:
   // Checks final_path and creates the staging directory (and the missing parents of final_path,
@@ -64,11 +68,13 @@ class RunDirectory {
   RunDirectory(std::string final_path, std::string staging_path, bool force,
                std::vector<std::string> created_parents);
   void RemoveStaging() noexcept;
+  void ReleaseLock() noexcept;
   void CheckActive(const char* what) const;
 
   std::string final_path_;
   std::string staging_path_;
   std::vector<std::string> created_parents_;  // outermost first
+  std::string lock_path_;                     // "<final_path>.lock", ours until released
   bool force_ = false;
   bool active_ = false;  // true while the staging directory is ours and not yet committed
 };

@@ -59,8 +59,10 @@ struct CompensateOptions {
   double damping = 1e-3;           // DLS damping (mm per rad)
 };
 
+// Only an "ok" result is a command to send: its q lies within the robot's joint limits and reaches
+// the target within the tolerance. Otherwise q is where the search stopped (for diagnosis).
 struct CompensationResult {
-  Eigen::VectorXd q;                  // the joint command [rad]
+  Eigen::VectorXd q;                  // the joint command [rad], within the joint limits
   Eigen::Vector3d predicted;          // p(q) [mm]
   double error_mm = 0;                // |p(q) - target|
   int iterations = 0;                 // fixed-point rounds used
@@ -86,7 +88,8 @@ class CompensationModel {
 
   // The joint command whose predicted true position reaches `target`, starting from `seed`:
   // damped least-squares IK on the calibrated model towards target - e_hat(q), repeated until
-  // p(q) is within the tolerance (fixed point on the residual model).
+  // p(q) is within the tolerance (fixed point on the residual model). Every iterate is kept within
+  // the robot's joint limits (a full turn where that brings a joint inside, else the limit).
   CompensationResult Compensate(const Eigen::Vector3d& target, const Eigen::VectorXd& seed,
                                 const CompensateOptions& options = {}) const;
   // "" when q lies within every joint's training range (plus the margin) and, for a learner with
