@@ -284,5 +284,36 @@ TEST_F(Hardening, InputLimitsAreEnforcedNamingTheFileAndLimit) {
   EXPECT_EQ(Entries(dir_), (std::set<std::string>{"long.csv", "wide.csv", "huge.yaml"}));
 }
 
+// Issue 17: results that looked valid but were not.
+TEST_F(Hardening, AFailedCompensationRowCarriesNoCommandAndJointsStayWithinLimits) {
+  Write("t.csv", "id,x,y,z\n1,-672.3,234.9,914.0\n2,10000,0,0\n");
+  ASSERT_EQ(Run({"compensate", "--model", Bundle(), "--targets", (dir_ / "t.csv").string(),
+                 "--out", (dir_ / "c.csv").string()}),
+            0)
+      << err_.str();
+  std::stringstream csv(Slurp(dir_ / "c.csv"));
+  std::string header, ok_row, far_row;
+  std::getline(csv, header);
+  std::getline(csv, ok_row);
+  std::getline(csv, far_row);
+  EXPECT_NE(ok_row.find(",ok,"), std::string::npos) << ok_row;
+  EXPECT_EQ(far_row.rfind("2,,,,,,,", 0), 0u) << far_row;  // no joints
+  EXPECT_NE(far_row.find(",unreachable,,,,"), std::string::npos) << far_row;  // no nominal target
+  std::stringstream cells(ok_row);
+  std::string cell;
+  std::getline(cells, cell, ',');
+  for (int j = 0; j < 6 && std::getline(cells, cell, ','); ++j) {
+    EXPECT_LE(std::abs(std::stod(cell)), j == 2 ? M_PI : 2 * M_PI) << ok_row;
+  }
+}
+
+TEST_F(Hardening, FitRefusesAPipelineThatPredictsNonFinitePositions) {
+  ExpectBadInput({"fit", Write("c.yaml", SmallConfig(kUr10Data)), "--set",
+                  "learners=[{name: svr, kernel: poly, degree: 100, gamma: 1e3}]", "--out",
+                  (dir_ / "b").string()},
+                 {"field '--set learners'", "non-finite position", "nothing was written"});
+  EXPECT_FALSE(fs::exists(dir_ / "b"));
+}
+
 }  // namespace
 }  // namespace idcal

@@ -43,6 +43,18 @@ TEST(InputErrorTest, MessageOnlyConstructorHasNoLocation) {
   EXPECT_EQ(error.message(), "--train-size must be positive");
 }
 
+TEST(InputErrorTest, MessagesShowControlBytesAndShortenHugeParts) {
+  const InputError nul("c.yaml", 2, "calibration.model",
+                       std::string("unknown value 'dh\0zz' (valid: dh)", 33));
+  EXPECT_STREQ(nul.what(), "c.yaml:2: field 'calibration.model': unknown value 'dh\\x00zz' (valid: dh)");
+  EXPECT_EQ(nul.message().size(), 33u);  // the message itself is kept as given
+  const InputError huge("c.yaml", 2, "", "unknown value '" + std::string(10 << 20, 'd') + "'");
+  const std::string what = huge.what();
+  EXPECT_LT(what.size(), 1200u);
+  EXPECT_NE(what.find("bytes left out"), std::string::npos);
+  EXPECT_EQ(what.substr(what.size() - 3), "dd'");
+}
+
 TEST(InputErrorTest, CaughtAsRuntimeError) {
   try {
     throw InputError("a.json", 2, "model", "unknown model 'xyz'");
