@@ -142,6 +142,11 @@ int RunCalibrate(const std::vector<std::string>& input, std::ostream& out) {
   if (tables.test) test = std::make_unique<PoseDataset>(stage.InBase(*tables.test));
   JsonValue metrics = CalibrationMetrics(model, summary, options, train_base, test.get());
   metrics.Set("outliers", OutliersJson(stage.outliers()));
+  if (!stage.warnings().empty()) {
+    JsonValue warnings = JsonValue::Array();
+    for (const std::string& w : stage.warnings()) warnings.Push(w);
+    metrics.Set("warnings", warnings);
+  }
   // Never a non-finite result: nothing is written.
   const Eigen::MatrixXd fitted = model.Positions(summary.parameters, train_base.q);
   if (!summary.parameters.allFinite() || !fitted.allFinite()) {

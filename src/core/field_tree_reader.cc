@@ -1,4 +1,5 @@
 // ReadTree: a ConfigNode map into the declared fields, with every problem located.
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -287,7 +288,15 @@ class TreeReader final : public FieldVisitor {
                 const std::string& field) {
     const ScalarClass c = node.Classify();
     if (!node.IsScalar() || (c != ScalarClass::kInt && c != ScalarClass::kDouble)) {
-      FailAt(options_.file, node, field, "expected a number, " + Got(node));
+      std::string hint;
+      if (node.IsScalar()) {
+        std::string t = node.text();
+        for (char& ch : t) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+        if (!t.empty() && (t[0] == '+' || t[0] == '-')) t.erase(0, 1);
+        if (t == "inf" || t == "infinity") hint = " (YAML writes infinity as .inf)";
+        if (t == "nan") hint = " (a number is needed here, not NaN)";
+      }
+      FailAt(options_.file, node, field, "expected a number, " + Got(node) + hint);
     }
     double v = 0;
     ParseNumberText(node.text(), &v);

@@ -184,6 +184,26 @@ void AddHeldOut(const Inputs& in, const std::vector<GeometricStage>& geometries,
   }
 }
 
+// The warnings of the split fits not already in r->warnings, each once, saying in how many splits.
+void AddSplitWarnings(const std::vector<GeometricStage>& geometries, ModelResult* r) {
+  std::vector<std::pair<std::string, int>> seen;
+  for (const GeometricStage& stage : geometries) {
+    for (const std::string& w : stage.warnings()) {
+      if (std::find(r->warnings.begin(), r->warnings.end(), w) != r->warnings.end()) continue;
+      auto it = std::find_if(seen.begin(), seen.end(), [&](const auto& e) { return e.first == w; });
+      if (it == seen.end()) {
+        seen.emplace_back(w, 1);
+      } else {
+        ++it->second;
+      }
+    }
+  }
+  for (const auto& [w, count] : seen) {
+    r->warnings.push_back(w + " (in " + std::to_string(count) + " of " +
+                          std::to_string(geometries.size()) + " splits)");
+  }
+}
+
 ModelResult EvaluateModel(const ExperimentConfig& config, int m, const Inputs& in,
                           const std::vector<GeometricStage>& geometries, bool full_fit) {
   ModelResult r;
@@ -192,6 +212,7 @@ ModelResult EvaluateModel(const ExperimentConfig& config, int m, const Inputs& i
     // Held-out statistics only (a learning-curve point).
     r.num_parameters = geometries.front().model()->NumParameters();
     AddHeldOut(in, geometries, &r);
+    AddSplitWarnings(geometries, &r);
     return r;
   }
   std::vector<int> train_rows(in.num_train);
@@ -221,6 +242,7 @@ ModelResult EvaluateModel(const ExperimentConfig& config, int m, const Inputs& i
                          "poses: " + OutliersText(r.outliers));
   }
   AddHeldOut(in, geometries, &r);
+  AddSplitWarnings(geometries, &r);
   if (full.selection() != nullptr) {
     // The non-nested counterpart: the choice made on every training row, fixed, on each split.
     r.full_selection = std::make_shared<const TermSelectionResult>(*full.selection());

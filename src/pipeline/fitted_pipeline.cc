@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "idcal/calibration/identifiability.h"
 #include "idcal/core/error.h"
 #include "idcal/core/statistics.h"
 #include "idcal/kinematics/model_factory.h"
@@ -178,6 +179,75 @@ void CheckPoseErrors(const PipelineConfig& config, const PoseDataset& train,
   }
 }
 
+// The poses of `data` with generic joint angles instead of the measured ones: the joints drawn
+// uniformly within the robot's limits (at most +-pi), the measured values and weights cycled. The
+// Jacobian's rank on them is what the model can identify from this kind of measurement.
+// (`count` poses; the same ones on every call.)
+MeasurementSet GenericPoses(const MeasurementSet& data, const RobotGeometry& robot, int count) {
+  MeasurementSet generic;
+  generic.layout = data.layout;
+  const int m = data.NumPoses(), n = static_cast<int>(data.q.cols());
+  std::vector<int> rows(static_cast<size_t>(count));
+  for (int i = 0; i < count; ++i) rows[i] = i % m;
+  generic.q.resize(count, n);
+  uint64_t state = 0x9E3779B97F4A7C15ull;  // splitmix64: the same poses on every call
+  const auto uniform = [&state]() {
+    uint64_t z = (state += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return static_cast<double>((z ^ (z >> 31)) >> 11) / 9007199254740992.0;
+  };
+  for (int i = 0; i < count; ++i) {
+    for (int j = 0; j < n; ++j) {
+      const double lo = std::max(robot.lower[j], -M_PI), hi = std::min(robot.upper[j], M_PI);
+      generic.q(i, j) = lo + (hi - lo) * uniform();
+    }
+  }
+  for (const Eigen::MatrixXd& p : data.points) generic.points.push_back(p(rows, Eigen::all));
+  for (int r : rows) {
+    if (!data.rotations.empty()) generic.rotations.push_back(data.rotations[r]);
+  }
+  if (data.point_weights.size() > 0) generic.point_weights = data.point_weights(rows);
+  if (data.rotation_weights.size() > 0) generic.rotation_weights = data.rotation_weights(rows);
+  return generic;
+}
+
+// Too few poses: fewer residuals than the parameters generic poses of the robot identify (with
+// the same options) cannot determine them; the identifiability analysis would quietly hold the
+// rest nominal. An input error naming the counts, or a warning with calibration.rank_check:
+// warning. (Poses that are many but too similar show in the identifiability report instead: how
+// many parameters calibration.rank_tolerance holds nominal depends on the spread of the poses.)
+void CheckPoseCount(const GeometryOptions& geometry, const PoseDataset& train,
+                    const RobotGeometry& robot, const KinematicModel& model,
+                    const MeasurementSet& data, const CalibrationSummary& summary,
+                    std::vector<std::string>* warnings) {
+  const int per_pose = model.Layout().NumResiduals();
+  const int residuals = data.NumPoses() * per_pose;
+  if (residuals >= model.NumParameters()) return;  // enough for every parameter of the model
+  const int n = model.NumParameters();
+  const int identifiable = static_cast<int>(
+      AnalyzeIdentifiability(model, summary.start, GenericPoses(data, robot, std::max(2 * n, 30)),
+                             geometry.calibrator.identifiability)
+          .free.size());
+  if (residuals >= identifiable) return;
+  const int free = static_cast<int>(summary.identifiability.free.size());
+  const std::string message =
+      std::to_string(data.NumPoses()) + " poses give " + std::to_string(residuals) +
+      " residuals for the " + std::to_string(identifiable) + " parameters model '" + model.Name() +
+      "' identifies from generic poses of robot '" + robot.name + "': " + std::to_string(free) +
+      " were fitted" + (free >= residuals ? " exactly (no residual is left to judge them)" : "") +
+      " and " + std::to_string(identifiable - free) + " held nominal";
+  if (geometry.rank_check == "warning") {
+    warnings->push_back("too few poses: " + message);
+    return;
+  }
+  throw InputError(train.source, 0, "calibration.rank_check",
+                   message + ". Measure at least " +
+                       std::to_string((identifiable + per_pose - 1) / per_pose + 1) +
+                       " poses, hold parameters fixed (calibration.fix), or accept it with "
+                       "calibration.rank_check: warning");
+}
+
 // The median and robust scale (1.4826 MAD) of residual norms; Z(r) = (r - median) / scale, 0
 // when the scale is 0.
 struct RobustScale {
@@ -284,11 +354,13 @@ GeometricStage GeometricStage::Fit(const PipelineConfig& config, const PoseDatas
   std::shared_ptr<KinematicModel> model = geometry.CreateModel(robot, layout);
   stage.params_ = model->NominalParameters();
   if (calibrate && !geometry.IsNominal()) {
-    auto summary = std::make_shared<CalibrationSummary>(
-        Calibrate(*model, MakeMeasurementSet(base_train, measurement), geometry.calibrator));
+    const MeasurementSet measured = MakeMeasurementSet(base_train, measurement);
+    auto summary =
+        std::make_shared<CalibrationSummary>(Calibrate(*model, measured, geometry.calibrator));
     if (!summary->usable) {
       throw std::runtime_error("geometric calibration failed: " + summary->message);
     }
+    CheckPoseCount(geometry, train, robot, *model, measured, *summary, &stage.warnings_);
     // Outliers: reported always; with reject_outliers, dropped and refitted until none is left.
     std::vector<int> kept(static_cast<size_t>(base_train.NumPoses()));
     for (int i = 0; i < base_train.NumPoses(); ++i) kept[i] = i;

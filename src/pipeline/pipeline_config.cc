@@ -80,6 +80,11 @@ void GeometryOptions::DeclareFields(FieldVisitor* v, bool with_model) {
   v->Visit(Field("pose_check", "what a pose beyond max_pose_error is: an input error or a warning")
                .Choices({"error", "warning"}),
            &pose_check);
+  v->Visit(Field("rank_check", "what a calibration is with fewer residuals than the parameters "
+                               "generic poses of the robot identify (too few poses): an input "
+                               "error naming the counts, or a warning in every output")
+               .Choices({"error", "warning"}),
+           &rank_check);
   v->Visit(Field("outlier_threshold", "poses whose residual norm is more than this many robust "
                                       "standard deviations (1.4826 MAD) above the median are "
                                       "reported as outliers after the calibration")

@@ -315,5 +315,36 @@ TEST_F(Hardening, FitRefusesAPipelineThatPredictsNonFinitePositions) {
   EXPECT_FALSE(fs::exists(dir_ / "b"));
 }
 
+TEST_F(Hardening, TooFewPosesAreAnErrorNamingTheCountsOrAWarningEverywhere) {
+  std::ifstream in(kUr10Data);
+  std::string text, line;
+  for (int r = 0; r <= 3 && std::getline(in, line); ++r) text += line + "\n";
+  const std::string three = Write("three.csv", text);
+  ExpectBadInput({"calibrate", "--train", three, "--model", "mcpc", "--out",
+                  (dir_ / "c").string()},
+                 {"three.csv: field 'calibration.rank_check'",
+                  "3 poses give 9 residuals for the 27 parameters model 'mcpc'",
+                  "9 were fitted exactly", "18 held nominal", "at least 10 poses"});
+  EXPECT_FALSE(fs::exists(dir_ / "c"));
+  ASSERT_EQ(Run({"calibrate", "--train", three, "--model", "mcpc", "--set",
+                 "calibration.rank_check=warning", "--out", (dir_ / "c").string()}),
+            0)
+      << err_.str();
+  EXPECT_NE(Slurp(dir_ / "c" / "metrics.json").find("too few poses: 3 poses"), std::string::npos);
+  // In a run, each split's warning reaches metrics.json, saying in how many splits.
+  const std::string config = Write(
+      "few.yaml", "experiment: few\ndata: {train: " + kUr10Data +
+                      "}\nsplit: {kind: repeated_random, train_size: 4, repeats: 3}\n"
+                      "calibration: {model: mcpc, rank_check: warning}\nlearners: []\n"
+                      "outputs: {figures: false}\n");
+  ASSERT_EQ(Run({"run", config, "--out", (dir_ / "r").string(), "--quiet"}), 0) << err_.str();
+  EXPECT_NE(Slurp(dir_ / "r" / "metrics.json").find("12 residuals for the 27 parameters"),
+            std::string::npos);
+  EXPECT_NE(Slurp(dir_ / "r" / "metrics.json").find("(in 3 of 3 splits)"), std::string::npos);
+  ExpectBadInput({"run", config, "--set", "calibration.rank_check=error", "--out",
+                  (dir_ / "r2").string(), "--quiet"},
+                 {"4 poses give 12 residuals"});
+}
+
 }  // namespace
 }  // namespace idcal

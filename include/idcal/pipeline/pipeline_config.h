@@ -55,6 +55,10 @@ struct GeometryOptions {
   // the registration) is an input error naming its line, or a warning with pose_check: warning.
   double max_pose_error = 100.0;
   std::string pose_check = "error";  // error | warning
+  // A calibration with fewer residuals than the parameters generic poses of the robot identify
+  // (too few poses): an input error naming the counts, or a warning in every output with
+  // rank_check: warning.
+  std::string rank_check = "error";  // error | warning
   // After every calibration: poses whose residual norm lies more than this many robust standard
   // deviations (1.4826 MAD) above the median are reported as outliers.
   double outlier_threshold = 5.0;
