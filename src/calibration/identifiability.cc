@@ -189,7 +189,8 @@ IdentifiabilityReport AnalyzeIdentifiability(const KinematicModel& model,
   for (const std::string& name : options.force_fixed) {
     const int index = model.FindParameter(name);
     if (index < 0) {
-      throw InputError("cannot fix '" + name + "': model '" + model.Name() + "' has no such parameter");
+      throw InputError("calibration.fix: cannot fix '" + name + "': model '" + model.Name() +
+                       "' has no such parameter");
     }
     forced[index] = true;
   }
