@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages idcal needs to build, test and plot.
 # Idempotent: asks dpkg first and runs apt-get update/install only for what is missing.
+#   bash scripts/install_deps.sh           the build, the tests and the figures
+#   bash scripts/install_deps.sh --fuzz    also clang and libFuzzer (scripts/fuzz.sh)
 set -euo pipefail
 
 PACKAGES=(
@@ -9,6 +11,12 @@ PACKAGES=(
   libnlopt-cxx-dev libboost-dev libyaml-cpp-dev libxgboost-dev libsvm-dev
   libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox liburdfdom-dev
 )
+for arg in "$@"; do
+  case $arg in
+    --fuzz) PACKAGES+=(clang libclang-rt-14-dev) ;;
+    *) echo "install_deps: unknown argument '$arg' (use --fuzz or nothing)" >&2; exit 2 ;;
+  esac
+done
 
 missing=()
 for p in "${PACKAGES[@]}"; do
