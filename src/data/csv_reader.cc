@@ -100,6 +100,13 @@ class PoseCsvParser {
     num_fields_ = header.size();
     for (std::size_t i = 0; i < header.size(); ++i) {
       if (header[i].empty()) continue;
+      for (const char c : header[i]) {
+        if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
+          throw InputError(source_, header_line_, header[i],
+                           "column " + std::to_string(i + 1) +
+                               ": a control character in a column name");
+        }
+      }
       const auto [it, inserted] = columns_.emplace(header[i], i);
       if (!inserted) {
         throw InputError(source_, header_line_, header[i],

@@ -236,6 +236,15 @@ TEST(ParsePoseCsvTest, NonFiniteValueInOptionalGroup) {
       "calibrated_y", "non-finite");
 }
 
+TEST(ParsePoseCsvTest, ControlCharactersInAColumnNameAreRefused) {
+  // Found by fuzz_pose_csv: an extra column named "x\r" (not at the end of the line) was kept,
+  // and FormatPoseCsv wrote it last, where reading it back strips the '\r' as a line ending.
+  ExpectInputError("id,q1,meas_x,meas_y,meas_z,t\r,u\n1,0,1,2,3,4,5\n", 1, "t\r",
+                   "a control character in a column name");
+  ExpectInputError(std::string("id,q1,meas_x,meas_y,meas_z,a\0b\n1,0,1,2,3,4\n", 43), 1,
+                   std::string("a\0b", 3), "control character");
+}
+
 TEST(ParsePoseCsvTest, IdMustBeAnInteger) {
   ExpectInputError(kHeader + "1.5,0,0,0,0,0\n", 2, "id", "not an integer");
   ExpectInputError(kHeader + "x,0,0,0,0,0\n", 2, "id", "not an integer");
