@@ -175,18 +175,30 @@ std::vector<urdf::JointConstSharedPtr> FindPath(const urdf::ModelInterface& mode
   if (base_link == tip_link) {
     throw source.Error(tip_line, "tip_link", "base_link and tip_link are both '" + tip_link + "'");
   }
+  // A walk up the tree takes at most one step per link; more means the parents form a cycle
+  // (urdfdom accepts one that does not reach the root).
+  const size_t max_steps = model.links_.size();
+  const auto cycle = [&](const std::string& from) {
+    return source.Error(source.outline.Line("link", from), "joint",
+                        "the parent links above '" + from + "' form a cycle");
+  };
   std::vector<urdf::JointConstSharedPtr> path;
   std::vector<std::string> above_tip;  // tip_link's ancestors, nearest first
   for (urdf::LinkConstSharedPtr link = model.getLink(tip_link); link->parent_joint != nullptr;) {
-    path.insert(path.begin(), link->parent_joint);
+    if (path.size() >= max_steps) throw cycle(tip_link);
+    path.push_back(link->parent_joint);
     link = model.getLink(link->parent_joint->parent_link_name);
-    if (link->name == base_link) return path;
+    if (link == nullptr) break;
+    if (link->name == base_link) return {path.rbegin(), path.rend()};
     above_tip.push_back(link->name);
   }
   // tip_link is not below base_link: say how the two are placed in the tree.
   std::string where;
+  size_t steps = 0;
   for (urdf::LinkConstSharedPtr link = model.getLink(base_link); link->parent_joint != nullptr;) {
+    if (++steps > max_steps) throw cycle(base_link);
     link = model.getLink(link->parent_joint->parent_link_name);
+    if (link == nullptr) break;
     if (link->name == tip_link) {
       where = "'" + tip_link + "' is above '" + base_link + "' (swap base_link and tip_link)";
       break;

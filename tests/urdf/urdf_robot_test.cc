@@ -346,6 +346,26 @@ TEST(UrdfRobotErrors, LinksWithoutAPathBetweenThem) {
                    {"no revolute or continuous joint between 'link3' and 'tool0'"});
 }
 
+TEST(UrdfRobotErrors, ParentLinksInACycleAreAnErrorNotAnEndlessWalk) {
+  // urdfdom accepts links whose parents form a cycle that never reaches the root (found by
+  // fuzz_urdf as a timeout: the walk up from tool0 went round a -> b -> a forever).
+  const auto joint = [](const std::string& name, const std::string& parent,
+                        const std::string& child) {
+    return "  <joint name=\"" + name + "\" type=\"continuous\">\n    <parent link=\"" + parent +
+           "\"/>\n    <child link=\"" + child + "\"/>\n    <axis xyz=\"0 0 1\"/>\n  </joint>\n";
+  };
+  const std::string text = "<robot name=\"loop\">\n  <link name=\"base_link\"/>\n"
+                           "  <link name=\"a\"/>\n  <link name=\"b\"/>\n  <link name=\"tool0\"/>\n" +
+                           joint("ab", "a", "b") + joint("ba", "b", "a") +
+                           joint("at", "a", "tool0") + "</robot>\n";
+  ExpectInputError([&] { ParseUrdfRobot(text, "loop.urdf"); }, "loop.urdf",
+                   LineOf(text, "<link name=\"tool0\"/>"), "joint",
+                   {"the parent links above 'tool0' form a cycle"});
+  ExpectInputError([&] { ParseUrdfRobot(text, "loop.urdf", "a", "base_link"); }, "loop.urdf",
+                   LineOf(text, "<link name=\"a\"/>"), "joint",
+                   {"the parent links above 'a' form a cycle"});
+}
+
 TEST(UrdfRobotErrors, JointsThatCannotBeInTheChain) {
   const std::string path = kDir + "six_joint_mixed.urdf";
   const std::string text = ReadText(path);
