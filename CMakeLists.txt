@@ -4,6 +4,9 @@ project(idcal VERSION 0.1.0 LANGUAGES CXX)
 option(IDCAL_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(IDCAL_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(IDCAL_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+# libFuzzer targets (fuzz/): clang only, with the whole project compiled with
+# -fsanitize=fuzzer-no-link,address,undefined (scripts/fuzz.sh configures such a build).
+option(IDCAL_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -68,4 +71,7 @@ if(IDCAL_BUILD_TESTS)
 endif()
 if(IDCAL_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+if(IDCAL_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()
