@@ -21,8 +21,8 @@
 # Exit status: 0 when no run failed and no new crash/leak/timeout/oom artifact appeared, 1
 # otherwise, 2 on bad usage or a missing tool.
 #
-# Dependencies: scripts/install_deps.sh (idcal's own packages), plus clang and libFuzzer, which
-# this script only checks for (Debian 12: packages clang and libclang-rt-14-dev).
+# Dependencies: scripts/install_deps.sh --fuzz (idcal's own packages, clang and libFuzzer), which
+# installs what is missing (Debian 12: clang and libclang-rt-14-dev for the fuzzers).
 set -euo pipefail
 
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -62,7 +62,7 @@ else
 fi
 
 # --- dependencies -----------------------------------------------------------------------------
-bash "$ROOT/scripts/install_deps.sh"
+bash "$ROOT/scripts/install_deps.sh" --fuzz
 CLANG=${IDCAL_FUZZ_CC:-clang}
 CLANGXX=${IDCAL_FUZZ_CXX:-clang++}
 if ! command -v "$CLANGXX" >/dev/null 2>&1; then
