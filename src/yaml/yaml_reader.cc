@@ -48,6 +48,10 @@ class Converter {
         }
         const std::string& tag = node.Tag();
         const bool quoted = tag == "!" || tag == "tag:yaml.org,2002:str";
+        // An empty plain scalar only arises with a tag and no value ("!55", a typo for 55): it is
+        // read as null, as an untagged empty value is (found by fuzz_config and fuzz_yaml: it
+        // was kept as an empty scalar that the resolved config wrote as nothing).
+        if (text.empty() && !quoted) return ConfigNode::Null(line);
         return ConfigNode::Scalar(text, quoted, line);
       }
       case YAML::NodeType::Sequence: {

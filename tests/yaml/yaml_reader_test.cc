@@ -78,6 +78,14 @@ TEST(YamlReader, RefusesDocumentsThatExpandTooFar) {
   ExpectYamlError("a: [[[[1]]]]\n", 1, "nesting deeper than 3", small);
 }
 
+TEST(YamlReader, ATagWithoutAValueIsNull) {
+  const ConfigNode root = ParseYaml("a: [42, !55, 65]\nb: !t\nc: !!str\n", "t.yaml");
+  EXPECT_TRUE(root.Find("a")->items()[1].IsNull());
+  EXPECT_TRUE(root.Find("b")->IsNull());
+  EXPECT_FALSE(root.Find("c")->IsNull());  // an explicit string stays the empty string
+  EXPECT_EQ(root.Find("c")->text(), "");
+}
+
 TEST(YamlReader, SyntaxErrorsDuplicateAndComplexKeys) {
   ExpectYamlError("a: [1, 2\nb: 3\n", 2, "YAML syntax error");
   ExpectYamlError("a: 1\na: 2\n", 2, "key given twice");
