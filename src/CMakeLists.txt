@@ -182,6 +182,7 @@ add_library(idcal_cli
   cli/main_dispatch.cc
   cli/run_command.cc
   cli/model_commands.cc
+  cli/model_bundle.cc
   cli/robot_command.cc
   cli/import_command.cc
   cli/select_poses_command.cc

@@ -140,13 +140,8 @@ int RunCalibrate(const std::vector<std::string>& input, std::ostream& out) {
   const PoseDataset train_base = stage.InBase(train);
   std::unique_ptr<PoseDataset> test;
   if (tables.test) test = std::make_unique<PoseDataset>(stage.InBase(*tables.test));
-  JsonValue metrics = CalibrationMetrics(model, summary, options, train_base, test.get());
-  metrics.Set("outliers", OutliersJson(stage.outliers()));
-  if (!stage.warnings().empty()) {
-    JsonValue warnings = JsonValue::Array();
-    for (const std::string& w : stage.warnings()) warnings.Push(w);
-    metrics.Set("warnings", warnings);
-  }
+  const JsonValue metrics =
+      StageCalibrationMetrics(stage, options, train, tables.test ? &*tables.test : nullptr);
   // Never a non-finite result: nothing is written.
   const Eigen::MatrixXd fitted = model.Positions(summary.parameters, train_base.q);
   if (!summary.parameters.allFinite() || !fitted.allFinite()) {
@@ -154,7 +149,6 @@ int RunCalibrate(const std::vector<std::string>& input, std::ostream& out) {
                              "nothing written to " + flags.Get("out"));
   }
   RunDirectory run = RunDirectory::Create(flags.Get("out"), flags.GetSwitch("force"));
-  if (stage.registration() != nullptr) metrics.Set("registration", stage.registration()->ToJson());
   run.WriteFile("calibration.yaml", CalibrationYaml(model, summary, options, stage.registration()));
   run.WriteFile("residuals.csv", ResidualsCsv(model, summary.parameters, train_base, test.get()));
   run.WriteFile("metrics.json", metrics.Dump() + "\n");

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <sstream>
 
 #include "idcal/core/error_stats.h"
@@ -68,6 +69,23 @@ JsonValue CalibrationMetrics(const KinematicModel& model, const CalibrationSumma
   solver.Set("covariance", summary.covariance_ok ? std::string("ok") : summary.covariance_message);
   out.Set("solver", solver);
   return out;
+}
+
+JsonValue StageCalibrationMetrics(const GeometricStage& stage, const CalibratorOptions& options,
+                                  const PoseDataset& train, const PoseDataset* test) {
+  const PoseDataset train_base = stage.InBase(train);
+  std::unique_ptr<PoseDataset> test_base;
+  if (test != nullptr) test_base = std::make_unique<PoseDataset>(stage.InBase(*test));
+  JsonValue metrics = CalibrationMetrics(*stage.model(), *stage.calibration(), options,
+                                         train_base, test_base.get());
+  metrics.Set("outliers", OutliersJson(stage.outliers()));
+  if (!stage.warnings().empty()) {
+    JsonValue warnings = JsonValue::Array();
+    for (const std::string& w : stage.warnings()) warnings.Push(w);
+    metrics.Set("warnings", warnings);
+  }
+  if (stage.registration() != nullptr) metrics.Set("registration", stage.registration()->ToJson());
+  return metrics;
 }
 
 }  // namespace cli

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "idcal/cli/commands.h"
+#include "idcal/cli/model_bundle.h"
 #include "idcal/core/error.h"
 #include "idcal/core/run_directory.h"
 #include "idcal/data/csv_reader.h"
@@ -97,39 +98,15 @@ int RunFit(const std::vector<std::string>& input, std::ostream& out) {
   }
   if (config_path.empty()) throw InputError("idcal fit: no config file given (see --help)");
   const ExperimentConfig config = LoadExperimentConfig(config_path, overrides);
-  if (config.learners.empty()) {
-    config.Fail("learners", "a model bundle needs a learner (the config lists none)");
-  }
   ExperimentTables tables = LoadExperimentTables(config);
   PoseDataset data = std::move(tables.train);
   if (tables.test) data = PoseDataset::Concatenate(data, *tables.test);
-  if (config.diffusion.enabled && data.NumPoses() < 2) {
-    config.Fail("diffusion.enabled", data.source + " has " + std::to_string(data.NumPoses()) +
-                                         " pose(s); ID-DE needs at least 2 training poses");
-  }
-  // Problems with the data (the registration, an implausible nominal error) before writing.
-  GeometricStage::CheckData(config.Pipeline(0, 0), data);
+  // Problems with the config and the data before writing.
+  CheckBundleData(config, data);
   RunDirectory run = RunDirectory::Create(flags.Get("out"), flags.GetSwitch("force"));
   const std::string start = UtcTimestamp();
-  // The first model and learner of the experiment, exactly as `idcal run` evaluates it.
-  const CompensationModel model = CompensationModel::Fit(config.Pipeline(0, 0), data);
-  // A bundle is written only when it predicts finite positions on its own training poses ...
-  const Eigen::MatrixXd fitted = model.PredictCompensated(data.q);
-  for (Eigen::Index i = 0; i < fitted.rows(); ++i) {
-    if (!fitted.row(i).allFinite()) {
-      config.Fail("learners", "the fitted pipeline (" + model.kinematic_model().Name() + " + " +
-                                  model.learner_name() + ") predicts a non-finite position for "
-                                  "training pose " + std::to_string(data.ids[i]) +
-                                  ": the learner's settings overflow; nothing was written");
-    }
-  }
-  model.Save(&run);
-  // ... and loads back, verified, reproducing its check rows (CompensationModel::Load).
-  try {
-    CompensationModel::Load(run.staging_path());
-  } catch (const InputError& e) {
-    throw std::runtime_error(std::string("the bundle just fitted does not load back: ") + e.what());
-  }
+  const CompensationModel model = FitBundleModel(config, data);
+  SaveVerifiedBundle(model, &run);
   run.WriteFile("config.resolved.yaml", ResolvedConfigYaml(config));
   std::string command_line = "idcal fit " + config_path;
   for (const ConfigOverride& o : overrides) command_line += " --set " + o.path + "=" + o.value;

@@ -9,6 +9,7 @@
 #include "idcal/core/json_writer.h"
 #include "idcal/data/dataset.h"
 #include "idcal/kinematics/kinematic_model.h"
+#include "idcal/pipeline/fitted_pipeline.h"
 
 namespace idcal {
 namespace cli {
@@ -22,6 +23,13 @@ std::string ResidualsCsv(const KinematicModel& model, const Eigen::VectorXd& par
 JsonValue CalibrationMetrics(const KinematicModel& model, const CalibrationSummary& summary,
                              const CalibratorOptions& options, const PoseDataset& train,
                              const PoseDataset* test);
+
+// calibrate's metrics.json for a fitted geometric stage: CalibrationMetrics on the training (and
+// test) poses in the base frame, plus the stage's outliers, warnings (when any) and registration
+// (when made). `test` (in the data's own frame) may be null. What `idcal calibrate` writes and
+// idcal.calibrate(...).metrics() returns.
+JsonValue StageCalibrationMetrics(const GeometricStage& stage, const CalibratorOptions& options,
+                                  const PoseDataset& train, const PoseDataset* test);
 
 }  // namespace cli
 }  // namespace idcal
