@@ -7,6 +7,9 @@ option(IDCAL_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 # libFuzzer targets (fuzz/): clang only, with the whole project compiled with
 # -fsanitize=fuzzer-no-link,address,undefined (scripts/fuzz.sh configures such a build).
 option(IDCAL_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang)" OFF)
+# The Python module (python/): pybind11, NumPy; the libraries are then compiled as position-
+# independent code so that the extension can link them.
+option(IDCAL_BUILD_PYTHON "Build the Python module idcal (pybind11)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -15,6 +18,14 @@ endif()
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
+if(IDCAL_BUILD_PYTHON)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  # Debian's interpreter (the one python3-numpy and pybind11-dev belong to), unless told otherwise:
+  # a python3 earlier on PATH (pyenv, a venv) may lack NumPy.
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Ceres REQUIRED)
@@ -74,4 +85,7 @@ if(IDCAL_BUILD_BENCHMARKS)
 endif()
 if(IDCAL_BUILD_FUZZERS)
   add_subdirectory(fuzz)
+endif()
+if(IDCAL_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()

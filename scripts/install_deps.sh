@@ -3,6 +3,8 @@
 # Idempotent: asks dpkg first and runs apt-get update/install only for what is missing.
 #   bash scripts/install_deps.sh           the build, the tests and the figures
 #   bash scripts/install_deps.sh --fuzz    also clang and libFuzzer (scripts/fuzz.sh)
+#   bash scripts/install_deps.sh --python-tests   also scikit-learn and pandas (the Python tests'
+#                                          interoperability checks; skipped without them)
 set -euo pipefail
 
 PACKAGES=(
@@ -10,11 +12,14 @@ PACKAGES=(
   libeigen3-dev libceres-dev libsuitesparse-dev libgoogle-glog-dev libgflags-dev
   libnlopt-cxx-dev libboost-dev libyaml-cpp-dev libxgboost-dev libsvm-dev
   libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox liburdfdom-dev
+  pybind11-dev python3-dev python3-numpy python3-pytest
 )
 for arg in "$@"; do
   case $arg in
     --fuzz) PACKAGES+=(clang libclang-rt-14-dev) ;;
-    *) echo "install_deps: unknown argument '$arg' (use --fuzz or nothing)" >&2; exit 2 ;;
+    --python-tests) PACKAGES+=(python3-sklearn python3-pandas) ;;
+    *) echo "install_deps: unknown argument '$arg' (use --fuzz, --python-tests or nothing)" >&2
+       exit 2 ;;
   esac
 done
 

@@ -6,7 +6,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install_deps.sh
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build build --target idcal -j "$(nproc)"
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DIDCAL_BUILD_PYTHON=ON >/dev/null
+cmake --build build --target idcal idcal_python -j "$(nproc)"
 ./build/idcal run configs/ur10_calibration.yaml
 ./build/idcal run configs/ur10_paper.yaml
