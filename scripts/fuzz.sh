@@ -114,17 +114,29 @@ first_rows() {  # first_rows FILE N: the header and N data lines
 make_bundles() {
   local dir=$BUILD/fuzz-bundles
   mkdir -p "$dir"
-  # A bundle is checked bit for bit against the build that loads it: made by this build's idcal,
-  # again whenever that is newer.
-  if [[ ! -f $dir/paper/bundle.json || $BUILD/idcal -nt $dir/paper/bundle.json ]]; then
-    echo "fuzz.sh: making $dir/paper (idcal fit configs/ur10_paper.yaml)" >&2
-    (cd "$ROOT" && "$BUILD/idcal" fit configs/ur10_paper.yaml --out "$dir/paper" --force >/dev/null)
-  fi
-  if [[ ! -f $dir/fast/bundle.json || $BUILD/idcal -nt $dir/fast/bundle.json ]]; then
-    echo "fuzz.sh: making $dir/fast (bayesian_ridge, no ID-DE)" >&2
-    (cd "$ROOT" && "$BUILD/idcal" fit configs/ur10_paper.yaml --set 'learners=[{name: bayesian_ridge}]' \
-       --set diffusion.enabled=false --out "$dir/fast" --force >/dev/null)
-  fi
+  # paper: configs/ur10_paper.yaml's pipeline (MCPC, ID-DE, GBDT) with 10 trees and 20 virtual
+  # samples, so that an input that reaches the re-fit costs ~10x less than with the paper's 100
+  # trees (the same code runs); fast: Bayesian ridge without ID-DE.
+  local -A recipe=(
+    [paper]="--set learners=[{name: gbdt, n_estimators: 10}] --set diffusion.samples=20"
+    [fast]="--set learners=[{name: bayesian_ridge}] --set diffusion.enabled=false"
+  )
+  local b
+  for b in paper fast; do
+    # A bundle is checked bit for bit against the build that loads it: made by this build's
+    # idcal, again whenever that is newer or the recipe changed.
+    if [[ ! -f $dir/$b/bundle.json || $BUILD/idcal -nt $dir/$b/bundle.json ||
+          $(cat "$dir/$b.recipe" 2>/dev/null) != "${recipe[$b]}" ]]; then
+      echo "fuzz.sh: making $dir/$b (idcal fit configs/ur10_paper.yaml ${recipe[$b]})" >&2
+      local -a sets=()
+      local part
+      while IFS= read -r part; do [[ -n $part ]] && sets+=(--set "$part"); done \
+        < <(printf '%s\n' "${recipe[$b]}" | sed 's/ *--set /\n/g')
+      (cd "$ROOT" && "$BUILD/idcal" fit configs/ur10_paper.yaml "${sets[@]}" --out "$dir/$b" \
+         --force >/dev/null)
+      printf '%s' "${recipe[$b]}" > "$dir/$b.recipe"
+    fi
+  done
 }
 
 prepare_corpus() {  # prepare_corpus TARGET
