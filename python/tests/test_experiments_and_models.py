@@ -157,5 +157,8 @@ def test_the_pipeline_is_calibrate_then_idde_then_per_axis_gbdt(joints):
         mu=[0.99], samples=65, seed=0)
     learner.fit(poses.q, calibration.residuals())
     q, _ = joints
-    # The bundle reports residual = compensated - calibrated, equal to e_hat up to round-off.
-    np.testing.assert_allclose(learner.predict(q), model.predict(q)["residual"], rtol=0, atol=1e-12)
+    # Bit for bit: the bundle's prediction is calibrated + e_hat (its `residual` column is
+    # predicted - calibrated, e_hat up to the round-off of that difference).
+    p = model.predict(q)
+    np.testing.assert_array_equal(p["calibrated"] + learner.predict(q), p["predicted"])
+    np.testing.assert_allclose(learner.predict(q), p["residual"], rtol=0, atol=1e-12)

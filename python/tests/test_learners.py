@@ -51,6 +51,22 @@ def test_idcal_gbdt_equals_scikit_learn_on_the_ur10_residuals():
             np.testing.assert_allclose(pred, ref.predict(X), rtol=0, atol=1e-12)
 
 
+def test_bayesian_ridge_and_svr_equal_scikit_learn_on_held_out_poses():
+    pytest.importorskip("sklearn")
+    from sklearn.linear_model import BayesianRidge
+    from sklearn.preprocessing import StandardScaler
+    from sklearn.svm import SVR
+    X, Y, Xt, _ = ur10_split()
+    ours = idcal.BayesianRidgeRegressor().fit(X, Y).predict(Xt)
+    ref = np.column_stack([BayesianRidge().fit(X, Y[:, a]).predict(Xt) for a in range(3)])
+    np.testing.assert_allclose(ours, ref, rtol=0, atol=1e-12)
+    scaler = StandardScaler().fit(X)  # idcal's svr standardises its inputs itself
+    ours = idcal.SVRRegressor(C=1.0, epsilon=0.1).fit(X, Y).predict(Xt)
+    ref = np.column_stack([SVR(C=1.0, epsilon=0.1).fit(scaler.transform(X), Y[:, a])
+                           .predict(scaler.transform(Xt)) for a in range(3)])
+    np.testing.assert_allclose(ours, ref, rtol=0, atol=1e-12)
+
+
 def test_scikit_learn_tools_work_on_the_estimators():
     model_selection = pytest.importorskip("sklearn.model_selection")
     from sklearn.base import clone, is_regressor
