@@ -57,11 +57,23 @@ void PerAxisRegressor::Train(const Eigen::MatrixXd& X, const Eigen::MatrixXd& Y,
   num_inputs_ = static_cast<int>(X.cols());
 }
 
+// Predictions of fewer rows than this run the axes one after the other: starting threads costs
+// more than predicting a few rows (one pose: 0.067 ms in threads, 0.005 ms without, GBDT).
+namespace {
+
+constexpr Eigen::Index kParallelPredictRows = 64;
+
+int PredictThreads(Eigen::Index rows, int num_threads) {
+  return rows < kParallelPredictRows ? 1 : num_threads;
+}
+
+}  // namespace
+
 Eigen::MatrixXd PerAxisRegressor::Predict(const Eigen::MatrixXd& X) const {
   CheckPredictInput(Name(), IsTrained(), num_inputs_, X);
   Eigen::MatrixXd out(X.rows(), static_cast<Eigen::Index>(axes_.size()));
   std::vector<Eigen::MatrixXd> columns(axes_.size());
-  ParallelFor(static_cast<int>(axes_.size()), num_threads_,
+  ParallelFor(static_cast<int>(axes_.size()), PredictThreads(X.rows(), num_threads_),
               [&](int k) { columns[static_cast<size_t>(k)] = axes_[k]->Predict(X); });
   for (size_t k = 0; k < axes_.size(); ++k) out.col(k) = columns[k].col(0);
   return out;
@@ -71,7 +83,7 @@ Eigen::MatrixXd PerAxisRegressor::PredictVariance(const Eigen::MatrixXd& X) cons
   CheckPredictInput(Name(), IsTrained(), num_inputs_, X);
   Eigen::MatrixXd out(X.rows(), static_cast<Eigen::Index>(axes_.size()));
   std::vector<Eigen::MatrixXd> columns(axes_.size());
-  ParallelFor(static_cast<int>(axes_.size()), num_threads_,
+  ParallelFor(static_cast<int>(axes_.size()), PredictThreads(X.rows(), num_threads_),
               [&](int k) { columns[static_cast<size_t>(k)] = axes_[k]->PredictVariance(X); });
   for (size_t k = 0; k < axes_.size(); ++k) out.col(k) = columns[k].col(0);
   return out;

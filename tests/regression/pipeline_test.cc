@@ -5,9 +5,11 @@
 #include <atomic>
 #include <chrono>
 #include <memory>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <vector>
 
 namespace idcal {
 namespace {
@@ -125,6 +127,49 @@ TEST(PerAxisRegressor, TrainsTheColumnsConcurrently) {
   EXPECT_THROW(failing.Train(X, Y), std::runtime_error);
   EXPECT_FALSE(failing.IsTrained());
   EXPECT_THROW(failing.set_num_threads(-1), std::invalid_argument);
+}
+
+// Records the threads its predictions ran on.
+class ThreadRecorder final : public SingleOutputRegressor {
+ public:
+  explicit ThreadRecorder(std::shared_ptr<std::vector<std::thread::id>> seen)
+      : seen_(std::move(seen)) {}
+  std::string Name() const override { return "thread_recorder"; }
+  std::unique_ptr<Regressor> Clone() const override { return std::make_unique<ThreadRecorder>(seen_); }
+
+ protected:
+  void Fit(const Eigen::MatrixXd&, const Eigen::VectorXd& y, const Eigen::VectorXd&) override {
+    value_ = y(0);
+  }
+  Eigen::VectorXd PredictColumn(const Eigen::MatrixXd& X) const override {
+    static std::mutex mutex;
+    std::lock_guard<std::mutex> lock(mutex);
+    seen_->push_back(std::this_thread::get_id());
+    return Eigen::VectorXd::Constant(X.rows(), value_);
+  }
+
+ private:
+  std::shared_ptr<std::vector<std::thread::id>> seen_;
+  double value_ = 0;
+};
+
+TEST(PerAxisRegressor, PredictsFewRowsOnTheCallingThread) {
+  auto seen = std::make_shared<std::vector<std::thread::id>>();
+  PerAxisRegressor model(std::make_unique<ThreadRecorder>(seen));
+  model.set_num_threads(3);
+  Eigen::MatrixXd Y(2, 3);
+  Y << 1, 2, 3, 1, 2, 3;
+  model.Train(Eigen::MatrixXd::Zero(2, 1), Y);
+  // One pose (what compensation asks for at every step): starting threads would cost more than
+  // the prediction, so the axes run one after the other here.
+  const Eigen::MatrixXd one = model.Predict(Eigen::MatrixXd::Zero(1, 1));
+  ASSERT_EQ(seen->size(), 3u);
+  for (const std::thread::id& id : *seen) EXPECT_EQ(id, std::this_thread::get_id());
+  // Many rows: the same numbers, whichever threads run them.
+  const Eigen::MatrixXd many = model.Predict(Eigen::MatrixXd::Zero(200, 1));
+  EXPECT_EQ(seen->size(), 6u);
+  EXPECT_EQ(many.row(0), one.row(0));
+  EXPECT_EQ(many.row(199), one.row(0));
 }
 
 TEST(PerAxisRegressor, ThreadCountDoesNotChangeTheModel) {
