@@ -114,6 +114,28 @@ InputError ParserError(const Source& source, const std::vector<std::string>& err
   return source.Error(0, field, message);
 }
 
+// urdfdom's links own their child links (shared_ptr). A joint whose child is the link itself or
+// one of its ancestors (which idcal refuses) makes an ownership cycle that outlives the model
+// and leaks it (found by fuzz_urdf under LeakSanitizer). The model handed out empties every
+// link's child lists when its last user lets go of it, which breaks any such cycle.
+urdf::ModelInterfaceSharedPtr WithoutOwnershipCycles(urdf::ModelInterfaceSharedPtr model) {
+  struct Owner {
+    urdf::ModelInterfaceSharedPtr model;
+    ~Owner() {
+      if (model == nullptr) return;
+      for (auto& entry : model->links_) {
+        if (entry.second == nullptr) continue;
+        entry.second->child_links.clear();
+        entry.second->child_joints.clear();
+      }
+    }
+  };
+  auto owner = std::make_shared<Owner>();  // built in place: no copy runs ~Owner early
+  owner->model = std::move(model);
+  urdf::ModelInterface* raw = owner->model.get();
+  return urdf::ModelInterfaceSharedPtr(std::move(owner), raw);
+}
+
 urdf::ModelInterfaceSharedPtr ParseModel(const std::string& xml_text, const Source& source) {
   std::vector<std::string> errors;
   urdf::ModelInterfaceSharedPtr model;
@@ -127,6 +149,7 @@ urdf::ModelInterfaceSharedPtr ParseModel(const std::string& xml_text, const Sour
     }
     errors = capture.errors;
   }
+  if (model != nullptr) model = WithoutOwnershipCycles(std::move(model));
   if (model == nullptr && errors.empty()) errors.push_back("urdfdom could not read the file");
   if (errors.empty()) return model;
   // The outline's structural error, if any, is what broke the XML; it gives the line.

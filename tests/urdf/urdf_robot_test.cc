@@ -364,6 +364,25 @@ TEST(UrdfRobotErrors, ParentLinksInACycleAreAnErrorNotAnEndlessWalk) {
   ExpectInputError([&] { ParseUrdfRobot(text, "loop.urdf", "a", "base_link"); }, "loop.urdf",
                    LineOf(text, "<link name=\"a\"/>"), "joint",
                    {"the parent links above 'a' form a cycle"});
+  // A joint whose child is its own parent link: refused the same way, and (run under
+  // LeakSanitizer, scripts/run_sanitizers.sh) without leaking urdfdom's links, which own their
+  // children (fuzz_urdf's leak-88debc9d).
+  const std::string self = "<robot name=\"self\">\n  <link name=\"base_link\"/>\n"
+                           "  <link name=\"a\"/>\n  <link name=\"tool0\"/>\n" +
+                           joint("ba", "base_link", "a") + joint("tt", "tool0", "tool0") +
+                           "</robot>\n";
+  ExpectInputError([&] { ParseUrdfRobot(self, "self.urdf"); }, "self.urdf",
+                   LineOf(self, "<link name=\"tool0\"/>"), "joint",
+                   {"the parent links above 'tool0' form a cycle"});
+  // The same with an error urdfdom logs but reads on past (fuzz_urdf's leak-959fd39f).
+  std::string bad = self;
+  const std::string inertial = "<inertial><origin xyz=\"0 0 0\" rpy=\"0j1 0\"/>"
+                               "<mass value=\"1\"/></inertial>";
+  bad.replace(bad.find("<link name=\"a\"/>"), std::string("<link name=\"a\"/>").size(),
+              "<link name=\"a\">" + inertial + "</link>");
+  ExpectInputError([&] { ParseUrdfRobot(bad, "bad.urdf"); }, "bad.urdf",
+                   LineOf(bad, "<link name=\"a\">"), "inertial",
+                   {"Could not parse inertial element for Link [a]"});
 }
 
 TEST(UrdfRobotErrors, JointsThatCannotBeInTheChain) {
