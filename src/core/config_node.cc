@@ -59,6 +59,11 @@ bool NeedsQuotes(const std::string& text) {
   if (text.front() == ' ' || text.back() == ' ' || text.front() == '-' || text.front() == '?') {
     return true;
   }
+  // A first byte of a byte-order mark (EF BB BF, FE FF, FF FE): at the start of a document a
+  // reader takes it as the text's encoding (found by fuzz_yaml: a key starting FE FF read back
+  // as UTF-16). Quoted, the document starts with '"' and the bytes stay as they are.
+  const unsigned char first = static_cast<unsigned char>(text.front());
+  if (first == 0xEF || first == 0xFE || first == 0xFF) return true;
   for (unsigned char c : text) {
     if (c < 0x20 || c == 0x7f) return true;
     switch (c) {

@@ -98,6 +98,23 @@ TEST(YamlReader, SyntaxErrorsDuplicateAndComplexKeys) {
   ExpectYamlError("? [1, 2]\n: 3\n", 1, "a key must be a name");
 }
 
+TEST(YamlReader, TextStartingWithByteOrderMarkBytesReadsBackAsWritten) {
+  // Found by fuzz_yaml: a first key starting with the bytes FE FF was written plain, and the
+  // document then read as UTF-16. Quoted, the bytes come back as they were.
+  for (const std::string& start : {std::string("\xfe\xff"), std::string("\xff\xfe"),
+                                  std::string("\xef\xbb\xbf")}) {
+    ConfigNode root = ConfigNode::Map();
+    root.Set(start + "key", ConfigNode::String(start + "value"));
+    const std::string text = ToYamlText(root, 0);
+    EXPECT_EQ(text.front(), '"') << text;
+    const ConfigNode again = ParseYaml(text, "t.yaml");
+    ASSERT_TRUE(again.IsMap()) << text;
+    ASSERT_EQ(again.entries().size(), 1u);
+    EXPECT_EQ(again.entries()[0].key, start + "key");
+    EXPECT_EQ(again.entries()[0].value.text(), start + "value");
+  }
+}
+
 TEST(YamlReader, DirectoriesAndMissingFilesAreInputErrors) {
   EXPECT_THROW(ReadYamlFile(std::filesystem::temp_directory_path().string()), InputError);
   EXPECT_THROW(ReadYamlFile("/nonexistent/x.yaml"), InputError);
