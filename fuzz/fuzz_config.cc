@@ -9,8 +9,11 @@
 //   - ResolvedConfigYaml must read back (ParseExperimentConfig) to the same resolved YAML
 //     (its documented round trip; oracle);
 //   - the ablation grid must stay within kMaxAblationCells (the parser's limit) and AblationCells
-//     must take less than IDCAL_FUZZ_ABLATION_SECONDS (default 1 s) on inputs under 4 KiB.
-#include <chrono>
+//     must take less than IDCAL_FUZZ_ABLATION_SECONDS (default 1 s) of the thread's CPU time on
+//     inputs under 4 KiB (CPU time: wall time doubles when other jobs share the cores, which
+//     made a false finding of 54 cells in 1.34 s wall, 0.5 s CPU, under ASan).
+#include <time.h>
+
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
@@ -26,6 +29,13 @@ namespace {
 std::string WithoutFirstLine(const std::string& text) {
   const size_t newline = text.find('\n');
   return newline == std::string::npos ? "" : text.substr(newline + 1);
+}
+
+// CPU time of the calling thread [s].
+double ThreadSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
 double AblationSecondsLimit() {
@@ -68,7 +78,7 @@ void CheckAblation(const idcal::ExperimentConfig& config, size_t input_size) {
                           std::to_string(idcal::kMaxAblationCells) + " cells");
     }
   }
-  const auto start = std::chrono::steady_clock::now();
+  const double start = ThreadSeconds();
   size_t made = 0;
   try {
     made = idcal::AblationCells(config).size();
@@ -82,14 +92,13 @@ void CheckAblation(const idcal::ExperimentConfig& config, size_t input_size) {
     }
     return;
   }
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double seconds = ThreadSeconds() - start;
   if (made != static_cast<size_t>(cells)) {
     idcal_fuzz::Finding("AblationCells made " + std::to_string(made) + " cells, the axes give " +
                         std::to_string(cells));
   }
   if (seconds > AblationSecondsLimit() && input_size < 4096) {
-    idcal_fuzz::Finding("AblationCells took " + std::to_string(seconds) + " s for " +
+    idcal_fuzz::Finding("AblationCells took " + std::to_string(seconds) + " s of CPU time for " +
                         std::to_string(made) + " cells on a " + std::to_string(input_size) +
                         "-byte input");
   }

@@ -24,7 +24,7 @@
 
 namespace idcal {
 
-class PoseDataset;
+struct PoseDataset;
 struct GeometryOptions;
 struct MeasurementLayout;
 struct RobotGeometry;
