@@ -292,8 +292,8 @@ class _ConfigFile:
         self._dir = None
         if isinstance(config, dict):
             self._dir = tempfile.TemporaryDirectory(prefix="idcal-config-")
-            name = str(config.get("experiment", "experiment"))
-            self.path = os.path.join(self._dir.name, f"{name}.yaml")
+            # A fixed name: the experiment's name is the config's business (and checked there).
+            self.path = os.path.join(self._dir.name, "config.yaml")
             with open(self.path, "w", encoding="utf-8") as f:
                 json.dump(config, f, indent=1, allow_nan=False)  # JSON is YAML (flow style)
                 f.write("\n")

@@ -66,6 +66,10 @@ def test_bad_configs_and_overrides_are_input_errors_naming_the_key(tmp_path):
     assert not (tmp_path / "x").exists()
     with pytest.raises(idcal.InputError, match="nonsense"):
         idcal.resolved_config({"nonsense": 1})
+    # A dict's experiment name is checked by the config, and never used as a file name.
+    with pytest.raises(idcal.InputError) as e:
+        idcal.resolved_config({"experiment": "../escape"})
+    assert e.value.field == "experiment"
     text = idcal.resolved_config("configs/ur10_paper.yaml", overrides={"seed": 7})
     assert "seed: 7" in text
 
