@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <mutex>
 #include <regex>
 #include <sstream>
@@ -118,6 +119,59 @@ InputError ParserError(const Source& source, const std::vector<std::string>& err
 // one of its ancestors (which idcal refuses) makes an ownership cycle that outlives the model
 // and leaks it (found by fuzz_urdf under LeakSanitizer). The model handed out empties every
 // link's child lists when its last user lets go of it, which breaks any such cycle.
+// A joint whose child link is its own parent, or joints whose parent links lead back to where
+// they started, are refused before urdfdom reads the file: urdfdom's links own their children,
+// so such a file makes an ownership cycle, which leaks when urdfdom itself then gives up on the
+// file (found by fuzz_urdf under LeakSanitizer). Linear in the joints; uses the outline's
+// <parent link> and <child link> of each joint.
+void CheckLinksFormATree(const Source& source) {
+  // Broken XML first: the outline then misses joints, and urdfdom (TinyXML) reads on past some
+  // breaks, so it could still build a cycle the check below did not see (fuzz_urdf's
+  // leak-6f572093).
+  if (!source.outline.error.empty()) {
+    throw source.Error(source.outline.error_line, "", "malformed XML: " + source.outline.error);
+  }
+  struct Edge {
+    std::string parent, joint;
+    int line = 0;
+  };
+  std::map<std::string, Edge> parent_of;  // child link -> its first parent joint
+  std::vector<std::string> children;      // in file order
+  for (const internal::XmlElementLine& e : source.outline.elements) {
+    if (e.tag != "joint" || e.parent_link.empty() || e.child_link.empty()) continue;
+    if (e.parent_link == e.child_link) {
+      throw source.Error(e.line, "joint",
+                         "joint '" + e.name + "': its parent and its child are both link '" +
+                             e.child_link + "' (a URDF's links form a tree)");
+    }
+    if (parent_of.emplace(e.child_link, Edge{e.parent_link, e.name, e.line}).second) {
+      children.push_back(e.child_link);
+    }
+  }
+  std::map<std::string, int> state;  // 1: on the current walk, 2: leads to a root
+  for (const std::string& start : children) {
+    std::vector<std::string> walk;
+    std::string link = start;
+    while (state[link] == 0 && parent_of.count(link) > 0) {
+      state[link] = 1;
+      walk.push_back(link);
+      link = parent_of.at(link).parent;
+    }
+    if (state[link] == 1) {
+      std::string loop = link;
+      for (auto it = std::find(walk.begin(), walk.end(), link) + 1; it != walk.end(); ++it) {
+        loop += " -> " + *it;
+      }
+      const Edge& closing = parent_of.at(walk.back());
+      throw source.Error(closing.line, "joint",
+                         "joint '" + closing.joint + "': the parent links lead back to '" +
+                             link + "' (" + loop + " -> " + link +
+                             "; a URDF's links form a tree)");
+    }
+    for (const std::string& l : walk) state[l] = 2;
+  }
+}
+
 urdf::ModelInterfaceSharedPtr WithoutOwnershipCycles(urdf::ModelInterfaceSharedPtr model) {
   struct Owner {
     urdf::ModelInterfaceSharedPtr model;
@@ -266,6 +320,7 @@ void AddBody(const urdf::ModelInterface& model, const urdf::LinkConstSharedPtr& 
 RobotGeometry ParseUrdfRobot(const std::string& xml_text, const std::string& source_name,
                              const std::string& base_link, const std::string& tip_link) {
   Source source{source_name, internal::OutlineXml(xml_text)};
+  CheckLinksFormATree(source);
   const urdf::ModelInterfaceSharedPtr model = ParseModel(xml_text, source);
   const std::vector<urdf::JointConstSharedPtr> path =
       FindPath(*model, source, base_link, tip_link);

@@ -148,6 +148,7 @@ class Scanner {
       return;
     }
     bool self_closing = false;
+    std::string link;  // its link attribute
     while (true) {
       SkipSpace();
       if (pos_ >= text_.size()) {
@@ -181,13 +182,23 @@ class Scanner {
       }
       if (attribute == "name") {
         element.name = DecodeEntities(text_.substr(pos_ + 1, end - pos_ - 1));
+      } else if (attribute == "link") {
+        link = DecodeEntities(text_.substr(pos_ + 1, end - pos_ - 1));
       }
       Advance(end + 1 - pos_);
     }
     if (stack_.size() == 1) {
       outline_.elements.push_back(element);
     } else if (stack_.size() == 2 && !outline_.elements.empty()) {
-      outline_.elements.back().children.emplace_back(element.tag, line);
+      XmlElementLine& owner = outline_.elements.back();
+      owner.children.emplace_back(element.tag, line);
+      std::string* slot = element.tag == "parent" ? &owner.parent_link
+                          : element.tag == "child" ? &owner.child_link : nullptr;
+      bool first = true;
+      for (size_t k = 0; k + 1 < owner.children.size(); ++k) {
+        if (owner.children[k].first == element.tag) first = false;
+      }
+      if (slot != nullptr && first) *slot = link;
     }
     if (self_closing) {
       if (stack_.empty()) root_done_ = true;

@@ -18,6 +18,8 @@ struct XmlElementLine {
   int line = 0;      // 1-based line of its '<'
   // Its child elements: tag and line, in file order.
   std::vector<std::pair<std::string, int>> children;
+  // The link attributes of its first <parent> and <child> elements ("" when none): a joint's.
+  std::string parent_link, child_link;
 };
 
 struct XmlOutline {

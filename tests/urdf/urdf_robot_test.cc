@@ -348,7 +348,9 @@ TEST(UrdfRobotErrors, LinksWithoutAPathBetweenThem) {
 
 TEST(UrdfRobotErrors, ParentLinksInACycleAreAnErrorNotAnEndlessWalk) {
   // urdfdom accepts links whose parents form a cycle that never reaches the root (found by
-  // fuzz_urdf as a timeout: the walk up from tool0 went round a -> b -> a forever).
+  // fuzz_urdf as a timeout: the walk up from tool0 went round a -> b -> a forever). Such files
+  // are refused before urdfdom builds its links, which own their children: a cycle of them
+  // leaked (fuzz_urdf under LeakSanitizer, scripts/run_sanitizers.sh runs these tests so).
   const auto joint = [](const std::string& name, const std::string& parent,
                         const std::string& child) {
     return "  <joint name=\"" + name + "\" type=\"continuous\">\n    <parent link=\"" + parent +
@@ -358,31 +360,37 @@ TEST(UrdfRobotErrors, ParentLinksInACycleAreAnErrorNotAnEndlessWalk) {
                            "  <link name=\"a\"/>\n  <link name=\"b\"/>\n  <link name=\"tool0\"/>\n" +
                            joint("ab", "a", "b") + joint("ba", "b", "a") +
                            joint("at", "a", "tool0") + "</robot>\n";
-  ExpectInputError([&] { ParseUrdfRobot(text, "loop.urdf"); }, "loop.urdf",
-                   LineOf(text, "<link name=\"tool0\"/>"), "joint",
-                   {"the parent links above 'tool0' form a cycle"});
-  ExpectInputError([&] { ParseUrdfRobot(text, "loop.urdf", "a", "base_link"); }, "loop.urdf",
-                   LineOf(text, "<link name=\"a\"/>"), "joint",
-                   {"the parent links above 'a' form a cycle"});
-  // A joint whose child is its own parent link: refused the same way, and (run under
-  // LeakSanitizer, scripts/run_sanitizers.sh) without leaking urdfdom's links, which own their
-  // children (fuzz_urdf's leak-88debc9d).
+  for (const std::string& tip : {std::string("tool0"), std::string("base_link")}) {
+    ExpectInputError([&] { ParseUrdfRobot(text, "loop.urdf", "base_link", tip); }, "loop.urdf",
+                     LineOf(text, "<joint name=\"ba\""), "joint",
+                     {"joint 'ba': the parent links lead back to 'b' (b -> a -> b;"});
+  }
+  // A joint whose child is its own parent link (fuzz_urdf's leak-88debc9d), also where urdfdom
+  // would log an error and read on (leak-959fd39f) or give up (leak-a3f1762e: two roots).
   const std::string self = "<robot name=\"self\">\n  <link name=\"base_link\"/>\n"
                            "  <link name=\"a\"/>\n  <link name=\"tool0\"/>\n" +
                            joint("ba", "base_link", "a") + joint("tt", "tool0", "tool0") +
                            "</robot>\n";
-  ExpectInputError([&] { ParseUrdfRobot(self, "self.urdf"); }, "self.urdf",
-                   LineOf(self, "<link name=\"tool0\"/>"), "joint",
-                   {"the parent links above 'tool0' form a cycle"});
-  // The same with an error urdfdom logs but reads on past (fuzz_urdf's leak-959fd39f).
   std::string bad = self;
   const std::string inertial = "<inertial><origin xyz=\"0 0 0\" rpy=\"0j1 0\"/>"
                                "<mass value=\"1\"/></inertial>";
   bad.replace(bad.find("<link name=\"a\"/>"), std::string("<link name=\"a\"/>").size(),
               "<link name=\"a\">" + inertial + "</link>");
-  ExpectInputError([&] { ParseUrdfRobot(bad, "bad.urdf"); }, "bad.urdf",
-                   LineOf(bad, "<link name=\"a\">"), "inertial",
-                   {"Could not parse inertial element for Link [a]"});
+  std::string two_roots = self;
+  two_roots.replace(two_roots.find("<link name=\"tool0\"/>"),
+                    std::string("<link name=\"tool0\"/>").size(),
+                    "<link name=\"tool0\"/>\n  <link name=\"stray\"/>");
+  for (const std::string* file : std::vector<const std::string*>{&self, &bad, &two_roots}) {
+    ExpectInputError([&] { ParseUrdfRobot(*file, "self.urdf"); }, "self.urdf",
+                     LineOf(*file, "<joint name=\"tt\""), "joint",
+                     {"joint 'tt': its parent and its child are both link 'tool0'"});
+  }
+  // The same links in a tree read fine.
+  const std::string tree = "<robot name=\"tree\">\n  <link name=\"base_link\"/>\n"
+                           "  <link name=\"a\"/>\n  <link name=\"tool0\"/>\n" +
+                           joint("ba", "base_link", "a") + joint("at", "a", "tool0") +
+                           "</robot>\n";
+  EXPECT_EQ(ParseUrdfRobot(tree, "tree.urdf").NumJoints(), 2);
 }
 
 TEST(UrdfRobotErrors, JointsThatCannotBeInTheChain) {
@@ -505,11 +513,11 @@ TEST(UrdfRobotErrors, UrdfdomMessagesPointAtTheirElement) {
   // urdfdom carries on after a bad <inertial> (with a zero mass); the import does not.
   ExpectInputError([&] { ParseUrdfRobot(arm("0 0 0.1", "1e999"), "mass.urdf"); }, "mass.urdf", 4,
                    "inertial", {"Link [a]"});
-  // Malformed XML: urdfdom's message and the line of the tag left open.
+  // Malformed XML is refused before urdfdom reads it, at the line of the tag left open.
   std::string unclosed = arm("0 0 0.1", "2");
   unclosed.replace(unclosed.find("<link name=\"tool0\"/>"), 20, "<link name=\"tool0\">");
   ExpectInputError([&] { ParseUrdfRobot(unclosed, "x.urdf"); }, "x.urdf", 9, "",
-                   {"malformed XML", "Error", "<link> is not closed before </robot> on line 18"});
+                   {"malformed XML", "<link> is not closed before </robot> on line 18"});
   std::string misspelt = arm("0 0 0.1", "2");
   misspelt.replace(misspelt.find("</inertial>"), 11, "</inertia>");
   ExpectInputError([&] { ParseUrdfRobot(misspelt, "y.urdf"); }, "y.urdf", 7, "",
