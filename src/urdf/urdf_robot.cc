@@ -135,7 +135,7 @@ void CheckLinksFormATree(const Source& source) {
     std::string parent, joint;
     int line = 0;
   };
-  std::map<std::string, Edge> parent_of;  // child link -> its first parent joint
+  std::map<std::string, Edge> parent_of;  // child link -> its parent joint
   std::vector<std::string> children;      // in file order
   for (const internal::XmlElementLine& e : source.outline.elements) {
     if (e.tag != "joint" || e.parent_link.empty() || e.child_link.empty()) continue;
@@ -144,9 +144,14 @@ void CheckLinksFormATree(const Source& source) {
                          "joint '" + e.name + "': its parent and its child are both link '" +
                              e.child_link + "' (a URDF's links form a tree)");
     }
-    if (parent_of.emplace(e.child_link, Edge{e.parent_link, e.name, e.line}).second) {
-      children.push_back(e.child_link);
+    const auto [it, fresh] = parent_of.emplace(e.child_link, Edge{e.parent_link, e.name, e.line});
+    if (!fresh) {  // two parents: ownership could go round through the second (leak-8eeb6a5a)
+      throw source.Error(e.line, "joint",
+                         "joint '" + e.name + "': link '" + e.child_link +
+                             "' already has a parent, through joint '" + it->second.joint +
+                             "' (a URDF's links form a tree)");
     }
+    children.push_back(e.child_link);
   }
   std::map<std::string, int> state;  // 1: on the current walk, 2: leads to a root
   for (const std::string& start : children) {

@@ -385,6 +385,14 @@ TEST(UrdfRobotErrors, ParentLinksInACycleAreAnErrorNotAnEndlessWalk) {
                      LineOf(*file, "<joint name=\"tt\""), "joint",
                      {"joint 'tt': its parent and its child are both link 'tool0'"});
   }
+  // A link with two parent joints: ownership can go round through the second (leak-8eeb6a5a).
+  const std::string two_parents = "<robot name=\"two\">\n  <link name=\"base_link\"/>\n"
+                                  "  <link name=\"a\"/>\n  <link name=\"tool0\"/>\n" +
+                                  joint("ba", "base_link", "a") + joint("at", "a", "tool0") +
+                                  joint("ta", "tool0", "a") + "</robot>\n";
+  ExpectInputError([&] { ParseUrdfRobot(two_parents, "two.urdf"); }, "two.urdf",
+                   LineOf(two_parents, "<joint name=\"ta\""), "joint",
+                   {"joint 'ta': link 'a' already has a parent, through joint 'ba'"});
   // The same links in a tree read fine.
   const std::string tree = "<robot name=\"tree\">\n  <link name=\"base_link\"/>\n"
                            "  <link name=\"a\"/>\n  <link name=\"tool0\"/>\n" +
