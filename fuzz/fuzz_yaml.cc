@@ -1,12 +1,10 @@
 // libFuzzer target: idcal's YAML reader (ParseYaml, idcal/yaml/yaml_reader.h) with its default
 // limits. The whole input is the text. A tree that parses is written with ToYamlText (block depth
 // 0, 1 and 3), which "reads back to an equal tree" (idcal/core/config_node.h), and read back
-// (fuzz_support.h: TreeDifference). Three known findings are skipped (IDCAL_FUZZ_YAML_KNOWN=1
+// (fuzz_support.h: TreeDifference). Two known findings are skipped (IDCAL_FUZZ_YAML_KNOWN=1
 // checks them anyway):
 //   - a plain scalar with empty text (what ParseYaml makes of a tagged empty node such as "!t"):
 //     ToYamlText writes it as nothing, so "[x, !t]" comes back as "[x, ]", one item;
-//   - a scalar containing '?' ("a?"): ToYamlText writes {a?: b} unquoted, which ParseYaml
-//     (yaml-cpp) refuses as a syntax error;
 //   - a key longer than 250 bytes: written as an implicit key, with control characters escaped
 //     (\x01 is 4 characters), it can pass YAML's 1024-character limit on implicit keys, and
 //     ParseYaml refuses the text ("illegal map value").
@@ -25,13 +23,13 @@ namespace {
 // Whether the tree holds a scalar (or key) of a known finding (see above).
 bool HasKnownCase(const idcal::ConfigNode& node) {
   if (node.IsScalar()) {
-    return (!node.quoted() && node.text().empty()) || node.text().find('?') != std::string::npos;
+    return !node.quoted() && node.text().empty();
   }
   for (const idcal::ConfigNode& item : node.items()) {
     if (HasKnownCase(item)) return true;
   }
   for (const auto& entry : node.entries()) {
-    if (entry.key.find('?') != std::string::npos || entry.key.size() > 250 ||
+    if (entry.key.size() > 250 ||
         HasKnownCase(entry.value)) {
       return true;
     }

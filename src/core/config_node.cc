@@ -69,7 +69,7 @@ bool NeedsQuotes(const std::string& text) {
     switch (c) {
       case ':': case '#': case ',': case '[': case ']': case '{': case '}': case '&':
       case '*': case '!': case '|': case '>': case '\'': case '"': case '%': case '@':
-      case '`': case '\\':
+      case '`': case '\\': case '?':  // '?' inside a flow collection: yaml-cpp refuses "{a: j?2}"
         return true;
       default:
         break;

@@ -115,6 +115,25 @@ TEST(YamlReader, TextStartingWithByteOrderMarkBytesReadsBackAsWritten) {
   }
 }
 
+TEST(YamlReader, QuestionMarksInsideFlowCollectionsReadBackAsWritten) {
+  // Found by fuzz_urdf: a URDF joint named "j?2" made a robot file ParseRobotYaml refused
+  // ("{name: j?2, ...}": yaml-cpp's syntax error). Such scalars are quoted now.
+  ConfigNode entry = ConfigNode::Map();
+  entry.Set("name", ConfigNode::String("j?2"));
+  entry.Set("k?", ConfigNode::String("a ? b"));
+  ConfigNode list = ConfigNode::List();
+  list.Push(entry);
+  ConfigNode root = ConfigNode::Map();
+  root.Set("joints", list);
+  for (int depth : {0, 1, 3}) {
+    const std::string text = ToYamlText(root, depth);
+    const ConfigNode again = ParseYaml(text, "t.yaml");
+    const ConfigNode& e = again.Find("joints")->items().at(0);
+    EXPECT_EQ(e.Find("name")->text(), "j?2") << text;
+    EXPECT_EQ(e.Find("k?")->text(), "a ? b") << text;
+  }
+}
+
 TEST(YamlReader, DirectoriesAndMissingFilesAreInputErrors) {
   EXPECT_THROW(ReadYamlFile(std::filesystem::temp_directory_path().string()), InputError);
   EXPECT_THROW(ReadYamlFile("/nonexistent/x.yaml"), InputError);
