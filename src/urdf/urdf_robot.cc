@@ -115,22 +115,12 @@ InputError ParserError(const Source& source, const std::vector<std::string>& err
   return source.Error(0, field, message);
 }
 
-// urdfdom's links own their child links (shared_ptr). A joint whose child is the link itself or
-// one of its ancestors (which idcal refuses) makes an ownership cycle that outlives the model
-// and leaks it (found by fuzz_urdf under LeakSanitizer). The model handed out empties every
-// link's child lists when its last user lets go of it, which breaks any such cycle.
 // A joint whose child link is its own parent, or joints whose parent links lead back to where
 // they started, are refused before urdfdom reads the file: urdfdom's links own their children,
 // so such a file makes an ownership cycle, which leaks when urdfdom itself then gives up on the
 // file (found by fuzz_urdf under LeakSanitizer). Linear in the joints; uses the outline's
 // <parent link> and <child link> of each joint.
 void CheckLinksFormATree(const Source& source) {
-  // Broken XML first: the outline then misses joints, and urdfdom (TinyXML) reads on past some
-  // breaks, so it could still build a cycle the check below did not see (fuzz_urdf's
-  // leak-6f572093).
-  if (!source.outline.error.empty()) {
-    throw source.Error(source.outline.error_line, "", "malformed XML: " + source.outline.error);
-  }
   struct Edge {
     std::string parent, joint;
     int line = 0;
@@ -177,6 +167,11 @@ void CheckLinksFormATree(const Source& source) {
   }
 }
 
+// urdfdom's links own their child links (shared_ptr), so links that do not form a tree make an
+// ownership cycle that outlives the model and leaks it (found by fuzz_urdf under LeakSanitizer).
+// CheckLinksFormATree refuses such files from the outline; as a backstop for a file the outline
+// and urdfdom read differently, the model handed out empties every link's child lists when its
+// last user lets go of it, which breaks any cycle.
 urdf::ModelInterfaceSharedPtr WithoutOwnershipCycles(urdf::ModelInterfaceSharedPtr model) {
   struct Owner {
     urdf::ModelInterfaceSharedPtr model;
@@ -196,6 +191,13 @@ urdf::ModelInterfaceSharedPtr WithoutOwnershipCycles(urdf::ModelInterfaceSharedP
 }
 
 urdf::ModelInterfaceSharedPtr ParseModel(const std::string& xml_text, const Source& source) {
+  // Broken XML is refused before urdfdom reads it: the outline then misses joints, and urdfdom
+  // (TinyXML) reads on past some breaks, so it could build a cycle CheckLinksFormATree did not see
+  // (fuzz_urdf's leak-6f572093).
+  if (!source.outline.error.empty()) {
+    throw source.Error(source.outline.error_line, "", "malformed XML: " + source.outline.error);
+  }
+  CheckLinksFormATree(source);
   std::vector<std::string> errors;
   urdf::ModelInterfaceSharedPtr model;
   {
@@ -211,11 +213,6 @@ urdf::ModelInterfaceSharedPtr ParseModel(const std::string& xml_text, const Sour
   if (model != nullptr) model = WithoutOwnershipCycles(std::move(model));
   if (model == nullptr && errors.empty()) errors.push_back("urdfdom could not read the file");
   if (errors.empty()) return model;
-  // The outline's structural error, if any, is what broke the XML; it gives the line.
-  if (!source.outline.error.empty()) {
-    throw source.Error(source.outline.error_line, "",
-                       "malformed XML: " + Join(errors, "; ") + " (" + source.outline.error + ")");
-  }
   // urdfdom logs some errors and carries on (a bad <inertial> leaves a zero mass): all count.
   throw ParserError(source, errors);
 }
@@ -325,7 +322,6 @@ void AddBody(const urdf::ModelInterface& model, const urdf::LinkConstSharedPtr& 
 RobotGeometry ParseUrdfRobot(const std::string& xml_text, const std::string& source_name,
                              const std::string& base_link, const std::string& tip_link) {
   Source source{source_name, internal::OutlineXml(xml_text)};
-  CheckLinksFormATree(source);
   const urdf::ModelInterfaceSharedPtr model = ParseModel(xml_text, source);
   const std::vector<urdf::JointConstSharedPtr> path =
       FindPath(*model, source, base_link, tip_link);

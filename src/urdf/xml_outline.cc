@@ -189,16 +189,16 @@ class Scanner {
     }
     if (stack_.size() == 1) {
       outline_.elements.push_back(element);
+      parent_seen_ = child_seen_ = false;
     } else if (stack_.size() == 2 && !outline_.elements.empty()) {
       XmlElementLine& owner = outline_.elements.back();
       owner.children.emplace_back(element.tag, line);
-      std::string* slot = element.tag == "parent" ? &owner.parent_link
-                          : element.tag == "child" ? &owner.child_link : nullptr;
-      bool first = true;
-      for (size_t k = 0; k + 1 < owner.children.size(); ++k) {
-        if (owner.children[k].first == element.tag) first = false;
-      }
-      if (slot != nullptr && first) *slot = link;
+      // The first <parent> and <child> count (as for urdfdom); a flag each, not a search of the
+      // children, keeps this linear in an element with many children.
+      if (element.tag == "parent" && !parent_seen_) owner.parent_link = link;
+      if (element.tag == "child" && !child_seen_) owner.child_link = link;
+      parent_seen_ = parent_seen_ || element.tag == "parent";
+      child_seen_ = child_seen_ || element.tag == "child";
     }
     if (self_closing) {
       if (stack_.empty()) root_done_ = true;
@@ -212,6 +212,8 @@ class Scanner {
   int line_ = 1;
   std::vector<std::pair<std::string, int>> stack_;  // open elements: tag, line
   bool root_done_ = false;
+  // Whether the newest root child has had a <parent> / <child> element yet.
+  bool parent_seen_ = false, child_seen_ = false;
   XmlOutline outline_;
 };
 

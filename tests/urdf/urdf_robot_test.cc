@@ -356,10 +356,16 @@ TEST(UrdfRobotErrors, ParentLinksInACycleAreAnErrorNotAnEndlessWalk) {
     return "  <joint name=\"" + name + "\" type=\"continuous\">\n    <parent link=\"" + parent +
            "\"/>\n    <child link=\"" + child + "\"/>\n    <axis xyz=\"0 0 1\"/>\n  </joint>\n";
   };
-  const std::string text = "<robot name=\"loop\">\n  <link name=\"base_link\"/>\n"
-                           "  <link name=\"a\"/>\n  <link name=\"b\"/>\n  <link name=\"tool0\"/>\n" +
-                           joint("ab", "a", "b") + joint("ba", "b", "a") +
-                           joint("at", "a", "tool0") + "</robot>\n";
+  // A robot named `name` with the links and then the joints given.
+  const auto robot = [](const std::string& name, const std::vector<std::string>& links,
+                        const std::string& joints) {
+    std::string text = "<robot name=\"" + name + "\">\n";
+    for (const std::string& link : links) text += "  <link name=\"" + link + "\"/>\n";
+    return text + joints + "</robot>\n";
+  };
+  const std::string text = robot("loop", {"base_link", "a", "b", "tool0"},
+                                  joint("ab", "a", "b") + joint("ba", "b", "a") +
+                                      joint("at", "a", "tool0"));
   for (const std::string& tip : {std::string("tool0"), std::string("base_link")}) {
     ExpectInputError([&] { ParseUrdfRobot(text, "loop.urdf", "base_link", tip); }, "loop.urdf",
                      LineOf(text, "<joint name=\"ba\""), "joint",
@@ -367,10 +373,9 @@ TEST(UrdfRobotErrors, ParentLinksInACycleAreAnErrorNotAnEndlessWalk) {
   }
   // A joint whose child is its own parent link (fuzz_urdf's leak-88debc9d), also where urdfdom
   // would log an error and read on (leak-959fd39f) or give up (leak-a3f1762e: two roots).
-  const std::string self = "<robot name=\"self\">\n  <link name=\"base_link\"/>\n"
-                           "  <link name=\"a\"/>\n  <link name=\"tool0\"/>\n" +
-                           joint("ba", "base_link", "a") + joint("tt", "tool0", "tool0") +
-                           "</robot>\n";
+  const std::vector<std::string> links = {"base_link", "a", "tool0"};
+  const std::string self =
+      robot("self", links, joint("ba", "base_link", "a") + joint("tt", "tool0", "tool0"));
   std::string bad = self;
   const std::string inertial = "<inertial><origin xyz=\"0 0 0\" rpy=\"0j1 0\"/>"
                                "<mass value=\"1\"/></inertial>";
@@ -386,18 +391,15 @@ TEST(UrdfRobotErrors, ParentLinksInACycleAreAnErrorNotAnEndlessWalk) {
                      {"joint 'tt': its parent and its child are both link 'tool0'"});
   }
   // A link with two parent joints: ownership can go round through the second (leak-8eeb6a5a).
-  const std::string two_parents = "<robot name=\"two\">\n  <link name=\"base_link\"/>\n"
-                                  "  <link name=\"a\"/>\n  <link name=\"tool0\"/>\n" +
-                                  joint("ba", "base_link", "a") + joint("at", "a", "tool0") +
-                                  joint("ta", "tool0", "a") + "</robot>\n";
+  const std::string two_parents =
+      robot("two", links, joint("ba", "base_link", "a") + joint("at", "a", "tool0") +
+                              joint("ta", "tool0", "a"));
   ExpectInputError([&] { ParseUrdfRobot(two_parents, "two.urdf"); }, "two.urdf",
                    LineOf(two_parents, "<joint name=\"ta\""), "joint",
                    {"joint 'ta': link 'a' already has a parent, through joint 'ba'"});
   // The same links in a tree read fine.
-  const std::string tree = "<robot name=\"tree\">\n  <link name=\"base_link\"/>\n"
-                           "  <link name=\"a\"/>\n  <link name=\"tool0\"/>\n" +
-                           joint("ba", "base_link", "a") + joint("at", "a", "tool0") +
-                           "</robot>\n";
+  const std::string tree =
+      robot("tree", links, joint("ba", "base_link", "a") + joint("at", "a", "tool0"));
   EXPECT_EQ(ParseUrdfRobot(tree, "tree.urdf").NumJoints(), 2);
 }
 
