@@ -114,11 +114,7 @@ void BindModels(py::module_& m) {
       .def_property_readonly("robot", [](const Model& x) { return x.model->robot_geometry(); })
       .def_property_readonly("num_joints", [](const Model& x) { return x.model->NumJoints(); })
       .def_property_readonly("parameters", [](const Model& x) { return x.model->parameters(); })
-      .def_property_readonly("parameter_names", [](const Model& x) {
-        std::vector<std::string> names;
-        for (const ParameterInfo& p : x.model->kinematic_model().Parameters()) names.push_back(p.name);
-        return names;
-      })
+      .def_property_readonly("parameter_names", [](const Model& x) { return ParameterNames(x.model->kinematic_model()); })
       .def_property_readonly("training_poses", [](const Model& x) { return x.model->training_poses(); })
       .def_property_readonly("has_registration", [](const Model& x) { return x.model->registration() != nullptr; })
       .def("_config_json", [](const Model& x) { return ToJsonText(x.model->config().ToTree(), 0); })
@@ -136,13 +132,13 @@ void BindModels(py::module_& m) {
         {
           py::gil_scoped_release release;
           for (Eigen::Index i = 0; i < n; ++i) {
-            CompensationPrediction p = model.Predict(q.row(i).transpose());
-            outside[i] = model.Extrapolation(q.row(i).transpose(), extrapolation, &p);
-            p.calibrated = model.BaseToFrame(p.calibrated, frame);
-            p.compensated = model.BaseToFrame(p.compensated, frame);
+            const cli::FramePrediction row =
+                cli::PredictInFrame(model, q.row(i).transpose(), frame, extrapolation);
+            const CompensationPrediction& p = row.prediction;
+            outside[i] = row.extrapolation;
             calibrated.row(i) = p.calibrated.transpose();
             compensated.row(i) = p.compensated.transpose();
-            residual.row(i) = (p.compensated - p.calibrated).transpose();
+            residual.row(i) = p.residual.transpose();
             has_stddev = p.has_stddev;
             stddev.row(i) = p.has_stddev ? Eigen::RowVector3d(p.residual_stddev.transpose())
                                          : Eigen::RowVector3d(Eigen::RowVector3d::Constant(kNaN));
@@ -183,19 +179,18 @@ void BindModels(py::module_& m) {
         {
           py::gil_scoped_release release;
           for (Eigen::Index i = 0; i < n; ++i) {
-            const Eigen::Vector3d target = model.FrameToBase(targets.row(i).transpose(), frame);
-            const Eigen::VectorXd seed = seeds ? Eigen::VectorXd(seeds->row(i).transpose())
-                                               : model.SeedFor(target);
-            const CompensationResult r = model.Compensate(target, seed, options);
-            const CompensationPrediction at = model.Predict(r.q);
-            outside[i] = model.Extrapolation(r.q, extrapolation, &at);
+            const cli::FrameCompensation row = cli::CompensateInFrame(
+                model, targets.row(i).transpose(),
+                seeds ? Eigen::VectorXd(seeds->row(i).transpose()) : Eigen::VectorXd(), options,
+                frame, extrapolation);
+            const CompensationResult& r = row.result;
+            outside[i] = row.extrapolation;
             // A failed row carries no command (as `idcal compensate` leaves those fields empty).
-            const bool ok = r.status == "ok";
-            q.row(i) = ok ? Eigen::RowVectorXd(r.q.transpose())
-                          : Eigen::RowVectorXd(Eigen::RowVectorXd::Constant(model.NumJoints(), kNaN));
-            nominal.row(i) = ok ? Eigen::RowVector3d(r.nominal_target.transpose())
-                                : Eigen::RowVector3d(Eigen::RowVector3d::Constant(kNaN));
-            predicted.row(i) = model.BaseToFrame(r.predicted, frame).transpose();
+            q.row(i) = row.ok() ? Eigen::RowVectorXd(r.q.transpose())
+                                : Eigen::RowVectorXd(Eigen::RowVectorXd::Constant(model.NumJoints(), kNaN));
+            nominal.row(i) = row.ok() ? Eigen::RowVector3d(r.nominal_target.transpose())
+                                      : Eigen::RowVector3d(Eigen::RowVector3d::Constant(kNaN));
+            predicted.row(i) = row.predicted.transpose();
             error(i) = r.error_mm;
             iterations[i] = r.iterations;
             status[i] = r.status;

@@ -44,5 +44,30 @@ void SaveVerifiedBundle(const CompensationModel& model, RunDirectory* run) {
   }
 }
 
+FramePrediction PredictInFrame(const CompensationModel& model, const Eigen::VectorXd& q,
+                               PoseFrame frame, const ExtrapolationOptions& extrapolation) {
+  FramePrediction out;
+  CompensationPrediction& p = out.prediction;
+  p = model.Predict(q);
+  out.extrapolation = model.Extrapolation(q, extrapolation, &p);
+  // Points move with the frame; the residual is a difference of two of them (rotates only).
+  p.calibrated = model.BaseToFrame(p.calibrated, frame);
+  p.compensated = model.BaseToFrame(p.compensated, frame);
+  p.residual = p.compensated - p.calibrated;
+  return out;
+}
+
+FrameCompensation CompensateInFrame(const CompensationModel& model, const Eigen::Vector3d& target,
+                                    const Eigen::VectorXd& seed, const CompensateOptions& options,
+                                    PoseFrame frame, const ExtrapolationOptions& extrapolation) {
+  FrameCompensation out;
+  const Eigen::Vector3d in_base = model.FrameToBase(target, frame);
+  out.result = model.Compensate(in_base, seed.size() > 0 ? seed : model.SeedFor(in_base), options);
+  const CompensationPrediction at = model.Predict(out.result.q);
+  out.extrapolation = model.Extrapolation(out.result.q, extrapolation, &at);
+  out.predicted = model.BaseToFrame(out.result.predicted, frame);
+  return out;
+}
+
 }  // namespace cli
 }  // namespace idcal

@@ -146,13 +146,11 @@ int RunPredict(const std::vector<std::string>& args, std::ostream& out) {
          "extrapolation\n";
   int flagged = 0;
   for (Eigen::Index i = 0; i < joints.values.rows(); ++i) {
-    CompensationPrediction p = model.Predict(joints.values.row(i).transpose());
-    const std::string outside = model.Extrapolation(joints.values.row(i).transpose(), extrapolation, &p);
+    const FramePrediction row =
+        PredictInFrame(model, joints.values.row(i).transpose(), frame, extrapolation);
+    const CompensationPrediction& p = row.prediction;
+    const std::string& outside = row.extrapolation;
     if (!outside.empty()) ++flagged;
-    // Points move with the frame; the residual is a difference of two of them (rotates only).
-    p.calibrated = model.BaseToFrame(p.calibrated, frame);
-    p.compensated = model.BaseToFrame(p.compensated, frame);
-    p.residual = p.compensated - p.calibrated;
     csv << joints.ids[i];
     for (const Eigen::Vector3d* v : {&p.calibrated, &p.residual, &p.compensated}) {
       for (int c = 0; c < 3; ++c) csv << "," << FormatNumber((*v)(c));
@@ -213,21 +211,21 @@ int RunCompensate(const std::vector<std::string>& args, std::ostream& out) {
   int failed = 0, flagged = 0;
   const auto start = std::chrono::steady_clock::now();
   for (Eigen::Index i = 0; i < targets.values.rows(); ++i) {
-    const Eigen::Vector3d target = model.FrameToBase(targets.values.row(i).transpose(), frame);
-    const Eigen::VectorXd seed = flags.Has("seed-joints") ? Eigen::VectorXd(seeds.values.row(i).transpose())
-                                                          : model.SeedFor(target);
-    const CompensationResult r = model.Compensate(target, seed, options);
-    if (r.status != "ok") ++failed;
-    const CompensationPrediction at = model.Predict(r.q);
-    const std::string outside = model.Extrapolation(r.q, extrapolation, &at);
+    const Eigen::VectorXd seed = flags.Has("seed-joints")
+                                     ? Eigen::VectorXd(seeds.values.row(i).transpose())
+                                     : Eigen::VectorXd();
+    const FrameCompensation row = CompensateInFrame(model, targets.values.row(i).transpose(), seed,
+                                                    options, frame, extrapolation);
+    const CompensationResult& r = row.result;
+    const std::string& outside = row.extrapolation;
+    const Eigen::Vector3d& predicted = row.predicted;
+    if (!row.ok()) ++failed;
     if (!outside.empty()) ++flagged;
     // A row that failed carries no command a controller could send: no joints, no nominal target
     // (predicted_* and error_mm say where the search stopped).
-    const bool ok = r.status == "ok";
-    const auto command = [&](double v) { return ok ? FormatNumber(v) : std::string(); };
+    const auto command = [&](double v) { return row.ok() ? FormatNumber(v) : std::string(); };
     csv << targets.ids[i];
     for (int j = 0; j < r.q.size(); ++j) csv << "," << command(r.q(j));
-    const Eigen::Vector3d predicted = model.BaseToFrame(r.predicted, frame);
     csv << "," << FormatNumber(predicted(0)) << "," << FormatNumber(predicted(1)) << ","
         << FormatNumber(predicted(2)) << "," << FormatNumber(r.error_mm) << "," << r.iterations
         << "," << r.status << "," << command(r.nominal_target(0)) << ","

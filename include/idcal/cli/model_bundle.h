@@ -1,6 +1,7 @@
-// The steps of `idcal fit`, shared with the Python module (idcal.CompensationModel.fit / save):
-// the checks of the data, the fit of the first model and learner of an experiment, and the
-// writing of a bundle that is verified to load back.
+// The steps of `idcal fit`, `predict` and `compensate`, shared with the Python module
+// (idcal.CompensationModel): the checks of the data, the fit of the first model and learner of an
+// experiment, the writing of a bundle that is verified to load back, and one row of a prediction
+// or compensation as the commands report it.
 #ifndef IDCAL_CLI_MODEL_BUNDLE_H_
 #define IDCAL_CLI_MODEL_BUNDLE_H_
 
@@ -25,6 +26,29 @@ CompensationModel FitBundleModel(const ExperimentConfig& config, const PoseDatas
 // Writes the bundle files of `model` into `run` (not committed) and loads the staged bundle back
 // (CompensationModel::Load); std::runtime_error when it does not load.
 void SaveVerifiedBundle(const CompensationModel& model, RunDirectory* run);
+
+// One joint vector as `idcal predict` reports it: the prediction with its points moved into
+// `frame` (the residual is the difference of the moved points), and why q extrapolates beyond the
+// training poses ("" when it does not).
+struct FramePrediction {
+  CompensationPrediction prediction;
+  std::string extrapolation;
+};
+FramePrediction PredictInFrame(const CompensationModel& model, const Eigen::VectorXd& q,
+                               PoseFrame frame, const ExtrapolationOptions& extrapolation);
+
+// One target (given in `frame`) as `idcal compensate` reports it: the search from `seed` (empty:
+// the nearest training pose), where it stopped in `frame`, and why its q extrapolates. Only an
+// `ok` result is a command to send.
+struct FrameCompensation {
+  CompensationResult result;
+  Eigen::Vector3d predicted;  // result.predicted in `frame`
+  std::string extrapolation;
+  bool ok() const { return result.status == "ok"; }
+};
+FrameCompensation CompensateInFrame(const CompensationModel& model, const Eigen::Vector3d& target,
+                                    const Eigen::VectorXd& seed, const CompensateOptions& options,
+                                    PoseFrame frame, const ExtrapolationOptions& extrapolation);
 
 }  // namespace cli
 }  // namespace idcal
