@@ -61,11 +61,7 @@ void BindCalibration(py::module_& m) {
                                 "parameters, the solver's outcome and the identifiability analysis.")
       .def_property_readonly("model_name", [](const CalibrationResult& r) { return r.model().Name(); })
       .def_property_readonly("robot_name", [](const CalibrationResult& r) { return r.model().RobotName(); })
-      .def_property_readonly("parameter_names", [](const CalibrationResult& r) {
-        std::vector<std::string> names;
-        for (const ParameterInfo& p : r.model().Parameters()) names.push_back(p.name);
-        return names;
-      })
+      .def_property_readonly("parameter_names", [](const CalibrationResult& r) { return ParameterNames(r.model()); })
       .def_property_readonly("units", [](const CalibrationResult& r) {
         std::vector<std::string> units;
         for (const ParameterInfo& p : r.model().Parameters()) units.push_back(ParameterUnitToString(p.unit));

@@ -11,6 +11,7 @@
 #include "idcal/core/config_node.h"
 #include "idcal/core/params.h"
 #include "idcal/experiment/experiment_config.h"
+#include "idcal/kinematics/kinematic_model.h"
 
 namespace idcal {
 namespace python {
@@ -30,6 +31,9 @@ std::vector<ConfigOverride> ToOverrides(const py::handle& mapping, const std::st
 
 // A dict of scalars as learner parameters (bool, int, float, str; None entries are skipped).
 ParamMap ToParamMap(const py::dict& params, const std::string& where);
+
+// The model's parameter names, in its order.
+std::vector<std::string> ParameterNames(const KinematicModel& model);
 
 void BindData(py::module_& m);
 void BindCalibration(py::module_& m);

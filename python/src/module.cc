@@ -50,11 +50,11 @@ bool IsYamlPath(const std::string& path) {
 
 ConfigNode ToConfigNode(const py::handle& value, const std::string& where) {
   if (value.is_none()) return ConfigNode::Null();
-  if (py::isinstance<py::bool_>(value) || py::isinstance(value, py::module_::import("numpy").attr("bool_"))) {
-    return ConfigNode::Scalar(value.cast<bool>() ? "true" : "false");
-  }
   if (py::isinstance<py::str>(value)) return ConfigNode::String(value.cast<std::string>());
   const py::module_ numpy = py::module_::import("numpy");
+  if (py::isinstance<py::bool_>(value) || py::isinstance(value, numpy.attr("bool_"))) {
+    return ConfigNode::Scalar(value.cast<bool>() ? "true" : "false");
+  }
   if (py::isinstance<py::int_>(value) || py::isinstance(value, numpy.attr("integer"))) {
     return ConfigNode::Scalar(py::str(py::int_(py::reinterpret_borrow<py::object>(value))).cast<std::string>());
   }
@@ -110,6 +110,12 @@ std::vector<ConfigOverride> ToOverrides(const py::handle& mapping, const std::st
     add(t[0], t[1], t.size() == 3 ? t[2].cast<std::string>() : std::string());
   }
   return out;
+}
+
+std::vector<std::string> ParameterNames(const KinematicModel& model) {
+  std::vector<std::string> names;
+  for (const ParameterInfo& p : model.Parameters()) names.push_back(p.name);
+  return names;
 }
 
 ParamMap ToParamMap(const py::dict& params, const std::string& where) {
