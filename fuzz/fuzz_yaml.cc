@@ -8,6 +8,11 @@
 //   - a key longer than 250 bytes: written as an implicit key, with control characters escaped
 //     (\x01 is 4 characters), it can pass YAML's 1024-character limit on implicit keys, and
 //     ParseYaml refuses the text ("illegal map value").
+// Cost guard: the round trip runs when the tree's text (block depth 0) is at most
+// kRoundTripBytes. ParseYaml reads ~1.3 us a byte under ASan (yaml-cpp's scanner), a few
+// kilobytes of aliases and empty items write as 30+ kB, and reading that back three times took
+// ~0.1-0.7 s an input; the earlier run spent its time on such inputs (124 executions a second
+// at the end, from ~500 at the start). The parse itself, limits included, runs on every input.
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
@@ -19,6 +24,8 @@
 #include "idcal/yaml/yaml_reader.h"
 
 namespace {
+
+constexpr size_t kRoundTripBytes = 16 * 1024;
 
 // Whether the tree holds a scalar (or key) of a known finding (see above).
 bool HasKnownCase(const idcal::ConfigNode& node) {
@@ -68,7 +75,8 @@ void CheckRoundTrip(const idcal::ConfigNode& tree, int block_depth) {
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   try {
     const idcal::ConfigNode tree = idcal::ParseYaml(idcal_fuzz::AsString(data, size), "fuzz.yaml");
-    if (idcal_fuzz::OraclesOn() && (CheckKnownCases() || !HasKnownCase(tree))) {
+    if (idcal_fuzz::OraclesOn() && (CheckKnownCases() || !HasKnownCase(tree)) &&
+        idcal::ToYamlText(tree, 0).size() <= kRoundTripBytes) {
       for (int depth : {0, 1, 3}) CheckRoundTrip(tree, depth);
     }
   } catch (const idcal::InputError& e) {
