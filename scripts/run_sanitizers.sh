@@ -12,8 +12,9 @@
 #   bash scripts/run_sanitizers.sh
 #
 # Environment: IDCAL_ASAN_BUILD_DIR (default build-asan), IDCAL_ASAN_JOBS (default 2),
-# IDCAL_ASAN_CXX (default c++, i.e. gcc on Debian; clang++ works too), IDCAL_CTEST_TIMEOUT (ctest
-# --timeout for tests without their own TIMEOUT, default 1200), IDCAL_SANITIZER_FUZZ_SECONDS.
+# IDCAL_ASAN_CXX (default c++, i.e. gcc on Debian; clang++ works too), IDCAL_CTEST_TIMEOUT (the
+# CTest timeout of every test in seconds, default 1200: the build's IDCAL_TEST_TIMEOUT and ctest
+# --timeout), IDCAL_SANITIZER_FUZZ_SECONDS.
 # The sanitizer flags reach CMake through CXXFLAGS/LDFLAGS, so that the install consumer test's
 # own CMake project (tests/install/consumer_test.sh) is built with them as well.
 # Logs: build-asan/sanitizer-logs/. Exit status 0 when every step passed, 1 otherwise.
@@ -55,11 +56,11 @@ mkdir -p "$LOGS"
 # --- 1. build ---------------------------------------------------------------------------------
 step_begin "build ($CXX_COMPILER, -j$JOBS)"
 build_ok=ok
-if [[ ! -f $BUILD/CMakeCache.txt ]]; then
-  CXX=$CXX_COMPILER cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-    -DIDCAL_BUILD_TESTS=ON -DIDCAL_BUILD_BENCHMARKS=OFF > "$LOGS/configure.log" 2>&1 \
-    || build_ok=FAILED
-fi
+# Configured on every run (CMake keeps its cache and compiler), so that the tests' own timeout
+# follows IDCAL_CTEST_TIMEOUT.
+CXX=$CXX_COMPILER cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DIDCAL_BUILD_TESTS=ON -DIDCAL_BUILD_BENCHMARKS=OFF -DIDCAL_TEST_TIMEOUT="$CTEST_TIMEOUT" \
+  > "$LOGS/configure.log" 2>&1 || build_ok=FAILED
 if [[ $build_ok == ok ]]; then
   cmake --build "$BUILD" -j"$JOBS" > "$LOGS/build.log" 2>&1 || build_ok=FAILED
 fi

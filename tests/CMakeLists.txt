@@ -1,5 +1,10 @@
 find_package(GTest REQUIRED)
 
+# CTest timeout of each test binary, in seconds. Sanitizer builds run the tests several times
+# slower (scripts/run_sanitizers.sh sets 1200: gpr_regressor_test alone took 209 s under ASan on
+# an idle 2-core machine and ran past 240 s while fuzzers shared the cores).
+set(IDCAL_TEST_TIMEOUT 240 CACHE STRING "CTest timeout of each idcal test binary, in seconds")
+
 # idcal_test(dir/name [LIBS ...]): builds tests/dir/name.cc into one gtest binary linked to the
 # given idcal libraries (idcal::core when none) and registers it with CTest.
 function(idcal_test path)
@@ -13,7 +18,7 @@ function(idcal_test path)
   target_compile_definitions(${name} PRIVATE IDCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              IDCAL_BINARY="$<TARGET_FILE:idcal>")
   add_test(NAME ${name} COMMAND ${name})
-  set_tests_properties(${name} PROPERTIES TIMEOUT 240)
+  set_tests_properties(${name} PROPERTIES TIMEOUT ${IDCAL_TEST_TIMEOUT})
 endfunction()
 
 add_library(idcal_test_util INTERFACE)
