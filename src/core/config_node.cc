@@ -64,6 +64,9 @@ bool NeedsQuotes(const std::string& text) {
   // as UTF-16). Quoted, the document starts with '"' and the bytes stay as they are.
   const unsigned char first = static_cast<unsigned char>(text.front());
   if (first == 0xEF || first == 0xFE || first == 0xFF) return true;
+  // "..." at the start of a line ends the document ("---", starting with '-', is quoted above):
+  // found by fuzz_yaml, the plain scalar "..." written alone read back as null.
+  if (text.compare(0, 3, "...") == 0) return true;
   for (unsigned char c : text) {
     if (c < 0x20 || c == 0x7f) return true;
     switch (c) {

@@ -115,6 +115,33 @@ TEST(YamlReader, TextStartingWithByteOrderMarkBytesReadsBackAsWritten) {
   }
 }
 
+TEST(YamlReader, TextStartingWithDocumentEndMarkerReadsBackAsWritten) {
+  // Found by fuzz_yaml: " ..." reads as the plain scalar "...", which ToYamlText wrote plain; at
+  // the start of a line "..." ends the document, so the text read back as null. Scalars and keys
+  // starting with "..." are quoted now.
+  const ConfigNode scalar = ParseYaml(" ...", "t.yaml");
+  ASSERT_TRUE(scalar.IsScalar());
+  ASSERT_EQ(scalar.text(), "...");
+  ConfigNode map = ConfigNode::Map();
+  map.Set("... x", ConfigNode::Scalar("..."));
+  ConfigNode list = ConfigNode::List();
+  list.Push(ConfigNode::Scalar("... y"));
+  map.Set("list", list);
+  for (int depth : {0, 1, 3}) {
+    const ConfigNode again = ParseYaml(ToYamlText(scalar, depth), "t.yaml");
+    ASSERT_TRUE(again.IsScalar()) << ToYamlText(scalar, depth);
+    EXPECT_EQ(again.text(), "...");
+    const std::string text = ToYamlText(map, depth);
+    const ConfigNode back = ParseYaml(text, "t.yaml");
+    ASSERT_TRUE(back.IsMap()) << text;
+    ASSERT_NE(back.Find("... x"), nullptr) << text;
+    EXPECT_EQ(back.Find("... x")->text(), "...") << text;
+    ASSERT_NE(back.Find("list"), nullptr) << text;
+    ASSERT_EQ(back.Find("list")->items().size(), 1u) << text;
+    EXPECT_EQ(back.Find("list")->items()[0].text(), "... y") << text;
+  }
+}
+
 TEST(YamlReader, QuestionMarksInsideFlowCollectionsReadBackAsWritten) {
   // Found by fuzz_urdf: a URDF joint named "j?2" made a robot file ParseRobotYaml refused
   // ("{name: j?2, ...}": yaml-cpp's syntax error). Such scalars are quoted now.
