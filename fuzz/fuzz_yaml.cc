@@ -11,8 +11,7 @@
 // Cost guard: the round trip runs when the tree's text (block depth 0) is at most
 // kRoundTripBytes. ParseYaml reads ~1.3 us a byte under ASan (yaml-cpp's scanner), a few
 // kilobytes of aliases and empty items write as 30+ kB, and reading that back three times took
-// ~0.1-0.7 s an input; the earlier run spent its time on such inputs (124 executions a second
-// at the end, from ~500 at the start). The parse itself, limits included, runs on every input.
+// ~0.1-0.7 s an input. The parse itself, limits included, runs on every input.
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
@@ -36,10 +35,7 @@ bool HasKnownCase(const idcal::ConfigNode& node) {
     if (HasKnownCase(item)) return true;
   }
   for (const auto& entry : node.entries()) {
-    if (entry.key.size() > 250 ||
-        HasKnownCase(entry.value)) {
-      return true;
-    }
+    if (entry.key.size() > 250 || HasKnownCase(entry.value)) return true;
   }
   return false;
 }
@@ -52,8 +48,8 @@ bool CheckKnownCases() {
   return on;
 }
 
-void CheckRoundTrip(const idcal::ConfigNode& tree, int block_depth) {
-  const std::string text = idcal::ToYamlText(tree, block_depth);
+// `text` is ToYamlText(tree, block_depth).
+void CheckRoundTrip(const idcal::ConfigNode& tree, int block_depth, const std::string& text) {
   idcal::ConfigNode again;
   try {
     again = idcal::ParseYaml(text, "round-trip.yaml");
@@ -75,9 +71,12 @@ void CheckRoundTrip(const idcal::ConfigNode& tree, int block_depth) {
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   try {
     const idcal::ConfigNode tree = idcal::ParseYaml(idcal_fuzz::AsString(data, size), "fuzz.yaml");
-    if (idcal_fuzz::OraclesOn() && (CheckKnownCases() || !HasKnownCase(tree)) &&
-        idcal::ToYamlText(tree, 0).size() <= kRoundTripBytes) {
-      for (int depth : {0, 1, 3}) CheckRoundTrip(tree, depth);
+    if (idcal_fuzz::OraclesOn() && (CheckKnownCases() || !HasKnownCase(tree))) {
+      const std::string flat = idcal::ToYamlText(tree, 0);
+      if (flat.size() <= kRoundTripBytes) {
+        CheckRoundTrip(tree, 0, flat);
+        for (int depth : {1, 3}) CheckRoundTrip(tree, depth, idcal::ToYamlText(tree, depth));
+      }
     }
   } catch (const idcal::InputError& e) {
     idcal_fuzz::CheckReported(e);
