@@ -12,14 +12,15 @@
 # executable that makes its bundles) are built.
 #
 # Each run: TARGET -max_total_time=SECONDS -rss_limit_mb=2048 -timeout=10 -print_final_stats=1
-# -entropic_scale_per_exec_time=1: libFuzzer schedules fast inputs up to 30x more often. Without it
-# a fuzz_config run fell from ~500 to ~32 executions a second (other jobs shared the cores); its
+# -entropic_scale_per_exec_time=1 with the target's dictionary (fuzz/*.dict), the working corpus
+# build-fuzz/corpus/TARGET/ (seeded from the shipped files on every call; new inputs are added
+# there) plus the committed seeds fuzz/corpus/TARGET/, artifacts (crash-*, leak-*, timeout-*,
+# oom-*) in build-fuzz/artifacts/TARGET/ and the log in build-fuzz/logs/TARGET.log. Extra
+# arguments go to libFuzzer (e.g. -runs=1000000, -fork=1 for long runs, -max_len=65536). The
+# targets run from the source tree.
+# -entropic_scale_per_exec_time=1 schedules fast inputs up to 30x more often: without it a
+# fuzz_config run fell from ~500 to ~32 executions a second (other jobs shared the cores); its
 # corpus holds inputs that take up to ~3 s under ASan, such as the seed ur10_physics.yaml.
-# with the target's dictionary (fuzz/*.dict), the working corpus build-fuzz/corpus/TARGET/
-# (seeded from the shipped files on every call; new inputs are added there) plus the committed
-# seeds fuzz/corpus/TARGET/, artifacts (crash-*, leak-*, timeout-*, oom-*) in
-# build-fuzz/artifacts/TARGET/ and the log in build-fuzz/logs/TARGET.log. Extra arguments go to
-# libFuzzer (e.g. -runs=1000000, -jobs=2, -max_len=65536). The targets run from the source tree.
 #
 # Exit status: 0 when no run failed and no new crash/leak/timeout/oom artifact appeared, 1
 # otherwise, 2 on bad usage or a missing tool.
@@ -256,7 +257,8 @@ for t in "${RUN[@]}"; do
   corpora=("$BUILD/corpus/$t")
   [[ -d $ROOT/fuzz/corpus/$t ]] && corpora+=("$ROOT/fuzz/corpus/$t")
   (cd "$ROOT" && exec "$BUILD/fuzz/$t" -max_total_time="$SECONDS_PER_TARGET" -rss_limit_mb=2048 \
-     -timeout=10 -print_final_stats=1 -entropic_scale_per_exec_time=1 -artifact_prefix="$art/" -dict="$(dict_for "$t")" \
+     -timeout=10 -print_final_stats=1 -entropic_scale_per_exec_time=1 -artifact_prefix="$art/" \
+     -dict="$(dict_for "$t")" \
      "${EXTRA[@]}" "${corpora[@]}") >"$log" 2>&1
   rc=$?
   set -e
