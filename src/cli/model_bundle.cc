@@ -63,9 +63,8 @@ FrameCompensation CompensateInFrame(const CompensationModel& model, const Eigen:
   FrameCompensation out;
   const Eigen::Vector3d in_base = model.FrameToBase(target, frame);
   out.result = model.Compensate(in_base, seed.size() > 0 ? seed : model.SeedFor(in_base), options);
-  const CompensationPrediction at = model.Predict(out.result.q);
-  out.extrapolation = model.Extrapolation(out.result.q, extrapolation, &at);
-  out.predicted = model.BaseToFrame(out.result.predicted, frame);
+  out.extrapolation = model.Extrapolation(out.result.q, extrapolation, &out.result.prediction);
+  out.predicted = model.BaseToFrame(out.result.prediction.compensated, frame);
   return out;
 }
 

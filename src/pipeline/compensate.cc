@@ -33,13 +33,18 @@ CompensationResult CompensationModel::Compensate(const Eigen::Vector3d& target,
   result.q = seed;
   KeepWithinLimits(robot, &result.q);
   result.status = "not_converged";
-  const auto predicted = [&](const Eigen::VectorXd& q) { return Predict(q).compensated; };
+  // The prediction at the current q, and how far it is from the target. A round starts from the
+  // one the previous round ended with.
+  const auto predict_at_q = [&] {
+    result.prediction = Predict(result.q);
+    result.error_mm = (result.prediction.compensated - target).norm();
+  };
+  predict_at_q();
   for (int outer = 0; outer < options.max_outer_iterations; ++outer) {
     result.iterations = outer + 1;
     // Geometric target of this round: where the calibrated model must go so that, with the
     // residual predicted at the current joints, the robot lands on the target.
-    const Eigen::Vector3d residual = Predict(result.q).residual;
-    const Eigen::Vector3d goal = target - residual;
+    const Eigen::Vector3d goal = target - result.prediction.residual;
     for (int inner = 0; inner < options.max_inner_iterations; ++inner) {
       const Eigen::Vector3d error = goal - model.Position(params, result.q);
       if (error.norm() < 0.1 * options.tolerance_mm) break;
@@ -54,8 +59,7 @@ CompensationResult CompensationModel::Compensate(const Eigen::Vector3d& target,
       const Eigen::JacobiSVD<Eigen::MatrixXd> svd(J);
       if (svd.singularValues()(2) < 1e-6) {
         result.status = "singular";
-        result.predicted = predicted(result.q);
-        result.error_mm = (result.predicted - target).norm();
+        predict_at_q();
         result.nominal_target = model.Position(model.NominalParameters(), result.q);
         return result;
       }
@@ -68,8 +72,7 @@ CompensationResult CompensationModel::Compensate(const Eigen::Vector3d& target,
       result.q += step;
       KeepWithinLimits(robot, &result.q);
     }
-    result.predicted = predicted(result.q);
-    result.error_mm = (result.predicted - target).norm();
+    predict_at_q();
     if (result.error_mm <= options.tolerance_mm && robot.JointOutsideLimits(result.q) < 0) {
       result.status = "ok";
       break;
@@ -77,7 +80,7 @@ CompensationResult CompensationModel::Compensate(const Eigen::Vector3d& target,
   }
   if (result.status != "ok") {
     const Eigen::Vector3d geometric_error =
-        target - Predict(result.q).residual - model.Position(params, result.q);
+        target - result.prediction.residual - model.Position(params, result.q);
     if (geometric_error.norm() > 1.0) result.status = "unreachable";
   }
   result.nominal_target = model.Position(model.NominalParameters(), result.q);

@@ -213,7 +213,13 @@ TEST_F(BundleTest, CompensateReachesHeldOutMeasuredPositions) {
     if (r.status != "ok") continue;
     ++ok;
     EXPECT_LE(r.error_mm, 1e-3);
-    EXPECT_LE((model.Predict(r.q).compensated - target).norm(), 1e-3);
+    // The result carries the prediction at its q, the one the error is measured from.
+    const CompensationPrediction at = model.Predict(r.q);
+    EXPECT_EQ(r.prediction.calibrated, at.calibrated);
+    EXPECT_EQ(r.prediction.residual, at.residual);
+    EXPECT_EQ(r.prediction.compensated, at.compensated);
+    EXPECT_DOUBLE_EQ(r.error_mm, (at.compensated - target).norm());
+    EXPECT_LE((at.compensated - target).norm(), 1e-3);
     // The correction is small: the robot lands within a few mm of the measured point already.
     const double dq = (r.q - commanded).cwiseAbs().maxCoeff();
     EXPECT_GT(dq, 0.0);
@@ -223,6 +229,8 @@ TEST_F(BundleTest, CompensateReachesHeldOutMeasuredPositions) {
   EXPECT_GE(ok, 15) << "most held-out targets must be reached";
   const CompensationResult far = model.Compensate(Eigen::Vector3d(5000, 0, 0), test_.q.row(0).transpose());
   EXPECT_NE(far.status, "ok");
+  EXPECT_EQ(far.prediction.compensated, model.Predict(far.q).compensated);
+  EXPECT_DOUBLE_EQ(far.error_mm, (far.prediction.compensated - Eigen::Vector3d(5000, 0, 0)).norm());
   EXPECT_EQ(model.SeedFor(model.Predict(train_.q.row(5).transpose()).calibrated), train_.q.row(5).transpose());
 }
 

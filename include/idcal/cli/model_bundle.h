@@ -42,7 +42,7 @@ FramePrediction PredictInFrame(const CompensationModel& model, const Eigen::Vect
 // `ok` result is a command to send.
 struct FrameCompensation {
   CompensationResult result;
-  Eigen::Vector3d predicted;  // result.predicted in `frame`
+  Eigen::Vector3d predicted;  // result.prediction.compensated in `frame`
   std::string extrapolation;
   bool ok() const { return result.status == "ok"; }
 };

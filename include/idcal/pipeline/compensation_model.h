@@ -63,7 +63,7 @@ struct CompensateOptions {
 // the target within the tolerance. Otherwise q is where the search stopped (for diagnosis).
 struct CompensationResult {
   Eigen::VectorXd q;                  // the joint command [rad], within the joint limits
-  Eigen::Vector3d predicted;          // p(q) [mm]
+  CompensationPrediction prediction;  // Predict(q): p(q) [mm] is prediction.compensated
   double error_mm = 0;                // |p(q) - target|
   int iterations = 0;                 // fixed-point rounds used
   std::string status;                 // "ok" | "not_converged" | "singular" | "unreachable"
