@@ -1,6 +1,6 @@
 // How the residual learners scale with the number of training rows.
 //
-// Each case builds the learner a pipeline trains (MakePipelineLearner: one copy of the factory's
+// Each case builds the learner a pipeline trains (LearnerStage::MakeLearner: one copy of the factory's
 // default learner per residual axis), fits it on n rows of a synthetic residual function and
 // predicts 2,000 held-out rows. The reported time is wall-clock (fit + predict); the counters
 // give the two parts in seconds and the held-out RMSE in mm:
@@ -32,7 +32,8 @@
 #include "idcal/core/random.h"
 #include "idcal/pipeline/fitted_pipeline.h"
 #include "idcal/regression/gpr_regressor.h"
-#include "idcal/regression/pipeline.h"
+#include "idcal/regression/per_axis_regressor.h"
+#include "idcal/regression/standardized_regressor.h"
 
 namespace idcal {
 namespace {
@@ -117,7 +118,7 @@ void BM_Scale(benchmark::State& state, const std::string& name, const ParamMap& 
   double fit_seconds = 0, predict_seconds = 0, cpu_seconds = 0;
   Eigen::MatrixXd predicted;
   for (auto _ : state) {
-    std::unique_ptr<Regressor> learner = MakePipelineLearner(config);
+    std::unique_ptr<Regressor> learner = LearnerStage::MakeLearner(config);
     const std::clock_t c0 = std::clock();
     const auto t0 = std::chrono::steady_clock::now();
     learner->Train(train.q, train.target);

@@ -57,7 +57,8 @@ add_library(idcal_urdf
 add_library(idcal::urdf ALIAS idcal_urdf)
 target_link_libraries(idcal_urdf PUBLIC idcal::kinematics PRIVATE urdfdom::urdfdom_model idcal_warnings)
 
-# idcal::calibration -- identifiability analysis and the Ceres calibrator.
+# idcal::calibration -- identifiability analysis, the Ceres calibrator, registration, term
+# selection and the geometric fit (the calibration workflow of a pipeline and of `calibrate`).
 add_library(idcal_calibration
   calibration/measurements.cc
   calibration/registration.cc
@@ -65,6 +66,10 @@ add_library(idcal_calibration
   calibration/identifiability.cc
   calibration/calibrator.cc
   calibration/calibration_yaml.cc
+  calibration/geometry_options.cc
+  calibration/term_selection.cc
+  calibration/pose_checks.cc
+  calibration/geometric_fit.cc
 )
 add_library(idcal::calibration ALIAS idcal_calibration)
 target_link_libraries(idcal_calibration PUBLIC idcal::kinematics PRIVATE idcal_warnings)
@@ -83,7 +88,8 @@ target_link_libraries(idcal_diffusion PUBLIC idcal::core PRIVATE idcal_warnings)
 # mlp_regressor.cc and gpr_regressor.cc use NLopt.
 add_library(idcal_regression
   regression/regressor.cc
-  regression/pipeline.cc
+  regression/per_axis_regressor.cc
+  regression/standardized_regressor.cc
   regression/metrics.cc
   regression/decision_tree.cc
   regression/gbdt_regressor.cc
@@ -120,8 +126,8 @@ target_link_libraries(idcal_tuning PUBLIC idcal::core PRIVATE NLopt::nlopt idcal
 add_library(idcal_pipeline
   pipeline/pipeline_config.cc
   pipeline/feature_transform.cc
+  pipeline/learner_stage.cc
   pipeline/fitted_pipeline.cc
-  pipeline/term_selection.cc
   pipeline/compensation_model.cc
   pipeline/compensate.cc
 )
@@ -167,6 +173,7 @@ add_library(idcal_experiment
   experiment/provenance.cc
   experiment/data_loading.cc
   experiment/robot_loader.cc
+  experiment/model_bundle.cc
 )
 add_library(idcal::experiment ALIAS idcal_experiment)
 target_link_libraries(idcal_experiment
@@ -178,11 +185,9 @@ target_compile_definitions(idcal_experiment PRIVATE IDCAL_VERSION="${PROJECT_VER
 add_library(idcal_cli
   cli/flags.cc
   cli/calibrate_command.cc
-  cli/calibration_report.cc
   cli/main_dispatch.cc
   cli/run_command.cc
   cli/model_commands.cc
-  cli/model_bundle.cc
   cli/robot_command.cc
   cli/import_command.cc
   cli/select_poses_command.cc

@@ -7,7 +7,7 @@
 
 #include "bindings.h"
 #include "idcal/calibration/calibration_yaml.h"
-#include "idcal/cli/calibration_report.h"
+#include "idcal/calibration/geometric_fit.h"
 #include "idcal/core/error.h"
 #include "idcal/experiment/config_loader.h"
 #include "idcal/pipeline/fitted_pipeline.h"
@@ -19,7 +19,7 @@ namespace {
 // A geometric calibration made by idcal.calibrate: the fitted stage with what it was fitted on.
 struct CalibrationResult {
   PipelineConfig pipeline;
-  std::shared_ptr<const GeometricStage> stage;
+  std::shared_ptr<const GeometricFit> stage;
   PoseDataset train;
 
   const KinematicModel& model() const { return *stage->model(); }
@@ -43,7 +43,7 @@ CalibrationResult Calibrate(const PoseDataset& poses, const std::vector<ConfigOv
     throw InputError("idcal.calibrate(): model: 'none' is not a model to calibrate");
   }
   r.train = poses;
-  r.stage = std::make_shared<const GeometricStage>(GeometricStage::Fit(r.pipeline, poses));
+  r.stage = std::make_shared<const GeometricFit>(GeometricFit::Fit(r.pipeline.Geometry(), poses));
   return r;
 }
 
@@ -95,7 +95,7 @@ void BindCalibration(py::module_& m) {
         return py::str(r.stage->registration()->ToJson().Dump(0));
       })
       .def("_metrics_json", [](const CalibrationResult& r, const PoseDataset* test) {
-        return cli::StageCalibrationMetrics(*r.stage, r.options(), r.train, test).Dump(2);
+        return r.stage->ToJson(r.train, test).Dump(2);
       }, py::arg("test") = nullptr)
       .def("positions", [](const CalibrationResult& r, const Eigen::MatrixXd& q) {
         if (q.cols() != r.model().NumJoints()) {
@@ -119,8 +119,8 @@ void BindCalibration(py::module_& m) {
       .def("residuals_csv", [](const CalibrationResult& r, const PoseDataset* test) {
         std::unique_ptr<PoseDataset> test_base;
         if (test != nullptr) test_base = std::make_unique<PoseDataset>(r.stage->InBase(*test));
-        return cli::ResidualsCsv(r.model(), r.summary().parameters, r.stage->InBase(r.train),
-                                 test_base.get());
+        return ResidualsCsv(r.model(), r.summary().parameters, r.stage->InBase(r.train),
+                            test_base.get());
       }, py::arg("test") = nullptr, "residuals.csv as `idcal calibrate` writes it");
 
   m.def("_calibrate", [](const PoseDataset& poses, const py::handle& overrides,

@@ -8,7 +8,7 @@
 #include <optional>
 
 #include "bindings.h"
-#include "idcal/cli/model_bundle.h"
+#include "idcal/experiment/model_bundle.h"
 #include "idcal/core/error.h"
 #include "idcal/core/run_directory.h"
 #include "idcal/experiment/config_loader.h"
@@ -81,9 +81,9 @@ Model Fit(const std::string& config_path, const std::vector<ConfigOverride>& ove
     data = std::move(tables.train);
     if (tables.test) data = PoseDataset::Concatenate(data, *tables.test);
   }
-  cli::CheckBundleData(*m.config, data);
+  CheckBundleData(*m.config, data);
   m.start_utc = UtcTimestamp();
-  m.model = std::make_shared<const CompensationModel>(cli::FitBundleModel(*m.config, data));
+  m.model = std::make_shared<const CompensationModel>(FitBundleModel(*m.config, data));
   m.fitted_poses = data.NumPoses();
   return m;
 }
@@ -94,7 +94,7 @@ std::string Save(const Model& m, const std::string& dir, bool force) {
                                  "saved (a loaded bundle is already on disk)");
   }
   RunDirectory run = RunDirectory::Create(dir, force);
-  cli::SaveVerifiedBundle(*m.model, &run);
+  SaveVerifiedBundle(*m.model, &run);
   run.WriteFile("config.resolved.yaml", ResolvedConfigYaml(*m.config));
   JsonValue provenance = MakeProvenance(m.config_path, m.overrides,
                                         "idcal.CompensationModel.fit (Python)", m.config->seed,
@@ -132,8 +132,8 @@ void BindModels(py::module_& m) {
         {
           py::gil_scoped_release release;
           for (Eigen::Index i = 0; i < n; ++i) {
-            const cli::FramePrediction row =
-                cli::PredictInFrame(model, q.row(i).transpose(), frame, extrapolation);
+            const FramePrediction row =
+                PredictInFrame(model, q.row(i).transpose(), frame, extrapolation);
             const CompensationPrediction& p = row.prediction;
             outside[i] = row.extrapolation;
             calibrated.row(i) = p.calibrated.transpose();
@@ -179,7 +179,7 @@ void BindModels(py::module_& m) {
         {
           py::gil_scoped_release release;
           for (Eigen::Index i = 0; i < n; ++i) {
-            const cli::FrameCompensation row = cli::CompensateInFrame(
+            const FrameCompensation row = CompensateInFrame(
                 model, targets.row(i).transpose(),
                 seeds ? Eigen::VectorXd(seeds->row(i).transpose()) : Eigen::VectorXd(), options,
                 frame, extrapolation);

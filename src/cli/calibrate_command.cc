@@ -4,7 +4,8 @@
 #include <iostream>
 #include <memory>
 
-#include "idcal/cli/calibration_report.h"
+#include "idcal/calibration/calibration_yaml.h"
+#include "idcal/calibration/geometric_fit.h"
 #include "idcal/cli/commands.h"
 #include "idcal/core/error.h"
 #include "idcal/core/run_directory.h"
@@ -134,14 +135,13 @@ int RunCalibrate(const std::vector<std::string>& input, std::ostream& out) {
   const ExperimentTables tables = LoadExperimentTables(config);
   const PoseDataset& train = tables.train;
   // Registration (instrument frame), the nominal-error check and the calibration, as in `run`.
-  const GeometricStage stage = GeometricStage::Fit(pipeline, train);
+  const GeometricFit stage = GeometricFit::Fit(pipeline.Geometry(), train);
   const KinematicModel& model = *stage.model();
   const CalibrationSummary& summary = *stage.calibration();
   const PoseDataset train_base = stage.InBase(train);
   std::unique_ptr<PoseDataset> test;
   if (tables.test) test = std::make_unique<PoseDataset>(stage.InBase(*tables.test));
-  const JsonValue metrics =
-      StageCalibrationMetrics(stage, options, train, tables.test ? &*tables.test : nullptr);
+  const JsonValue metrics = stage.ToJson(train, tables.test ? &*tables.test : nullptr);
   // Never a non-finite result: nothing is written.
   const Eigen::MatrixXd fitted = model.Positions(summary.parameters, train_base.q);
   if (!summary.parameters.allFinite() || !fitted.allFinite()) {

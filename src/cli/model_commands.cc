@@ -7,7 +7,7 @@
 #include <sstream>
 
 #include "idcal/cli/commands.h"
-#include "idcal/cli/model_bundle.h"
+#include "idcal/experiment/model_bundle.h"
 #include "idcal/core/error.h"
 #include "idcal/core/run_directory.h"
 #include "idcal/data/csv_reader.h"
@@ -19,7 +19,7 @@
 #include "idcal/kinematics/joint_chain.h"
 #include "idcal/kinematics/error_terms.h"
 #include "idcal/kinematics/kinematics_export.h"
-#include "idcal/pipeline/term_selection.h"
+#include "idcal/calibration/term_selection.h"
 #include "output_files.h"
 
 namespace idcal {

@@ -6,6 +6,7 @@
 
 #include "idcal/core/error.h"
 #include "idcal/core/parallel.h"
+#include "idcal/pipeline/learner_stage.h"
 #include "idcal/regression/regressor_factory.h"
 #include "idcal/tuning/grid_search.h"
 
@@ -34,9 +35,9 @@ std::vector<InnerFold> MakeInnerFolds(const PipelineConfig& config,
                                       const std::vector<InnerSplit>& splits) {
   std::vector<InnerFold> out;
   for (const InnerSplit& split : splits) {
-    const GeometricStage geometry = GeometricStage::Fit(config, split.train);
-    out.push_back({PipelineFeatures(config, split.train), geometry.Residuals(split.train),
-                   PipelineFeatures(config, split.validation),
+    const GeometricFit geometry = GeometricFit::Fit(config.Geometry(), split.train);
+    out.push_back({LearnerStage::Features(config, split.train), geometry.Residuals(split.train),
+                   LearnerStage::Features(config, split.validation),
                    geometry.Residuals(split.validation)});
   }
   return out;
@@ -53,9 +54,8 @@ Eigen::VectorXd CrossValidatedMse(const PipelineConfig& base, const PipelineConf
   const std::vector<InnerFold>& folds = same ? base_folds : own;
   Eigen::VectorXd mse = Eigen::VectorXd::Zero(folds.front().Y_train.cols());
   for (const InnerFold& fold : folds) {
-    std::unique_ptr<Regressor> learner = MakePipelineLearner(config, static_cast<int>(mse.size()));
-    TrainWithDiffusion(config, fold.X_train, fold.Y_train, learner.get());
-    const Eigen::MatrixXd error = fold.Y_val - learner->Predict(fold.X_val);
+    const LearnerStage learner = LearnerStage::Fit(config, fold.X_train, fold.Y_train);
+    const Eigen::MatrixXd error = fold.Y_val - learner.Predict(fold.X_val);
     mse += error.array().square().colwise().mean().matrix().transpose();
   }
   return mse / static_cast<double>(folds.size());
@@ -214,12 +214,12 @@ std::vector<double> ProtocolResult::Values(const std::string& metric) const {
   return out;
 }
 
-std::vector<GeometricStage> FitSplitGeometries(const PoseDataset& data,
+std::vector<GeometricFit> FitSplitGeometries(const PoseDataset& data,
                                                const std::vector<TrainTestSplit>& splits,
                                                const PipelineConfig& config, int num_threads) {
-  std::vector<GeometricStage> out(splits.size());
+  std::vector<GeometricFit> out(splits.size());
   ParallelFor(static_cast<int>(splits.size()), num_threads, [&](int s) {
-    out[s] = GeometricStage::Fit(config, data.Subset(splits[s].train));
+    out[s] = GeometricFit::Fit(config.Geometry(), data.Subset(splits[s].train));
   });
   return out;
 }
@@ -242,14 +242,14 @@ ProtocolResult RunProtocol(const PoseDataset& data, const std::vector<TrainTestS
   result.splits.resize(splits.size());
 
   // Leaky ablation: geometry and ID-DE on every row, before any split.
-  std::unique_ptr<GeometricStage> leaky_geometry;
+  std::unique_ptr<GeometricFit> leaky_geometry;
   EnhancedSet leaky_set;
   if (options.leaky) {
-    leaky_geometry = std::make_unique<GeometricStage>(GeometricStage::Fit(config, data));
+    leaky_geometry = std::make_unique<GeometricFit>(GeometricFit::Fit(config.Geometry(), data));
     if (config.diffusion.enabled) {
       DiffusionOptions diffusion = config.diffusion.options;
       diffusion.seed = config.seed;
-      leaky_set = EnhanceTrainingSet(PipelineFeatures(config, data),
+      leaky_set = EnhanceTrainingSet(LearnerStage::Features(config, data),
                                      leaky_geometry->Residuals(data), diffusion);
     }
   }
@@ -263,52 +263,28 @@ ProtocolResult RunProtocol(const PoseDataset& data, const std::vector<TrainTestS
     SplitOutcome& out = result.splits[s];
     out.index = s;
     out.test_ids = test.ids;
-    Eigen::MatrixXd target;
-    if (!options.leaky) {
-      PipelineConfig split_config = config;
-      if (options.tuning.method != TuningMethod::kNone) {
-        const TunedPipeline tuned =
-            TunePipeline(config, options.tuning, train, options.seed * 1000003ULL + s);
-        split_config = tuned.config;
-        out.tuned = tuned.summary.best_params;
-        out.tuning = tuned.summary;
-      }
-      const FittedPipeline fitted =
-          options.geometries != nullptr
-              ? FittedPipeline::FitWithGeometry(split_config, train, (*options.geometries)[s])
-              : FittedPipeline::Fit(split_config, train);
-      out.prediction = fitted.Predict(test);
-      out.training_rows = fitted.training_rows();
-      target = fitted.geometry().Residuals(test);
-      out.measured = fitted.geometry().InBase(test).measured;
-      out.nominal_positions = fitted.geometry().NominalPositions(test);
-    } else {
-      std::unique_ptr<Regressor> learner = MakePipelineLearner(config);
-      const Eigen::MatrixXd e_train = leaky_geometry->Residuals(train);
-      const Eigen::MatrixXd X_train = PipelineFeatures(config, train);
-      if (config.diffusion.enabled) {
-        // Real training rows plus every virtual row, those made from test rows included.
-        const int virtual_rows = leaky_set.NumRows() - leaky_set.num_real;
-        Eigen::MatrixXd X(train.NumPoses() + virtual_rows, X_train.cols());
-        Eigen::MatrixXd Y(X.rows(), 3);
-        Eigen::VectorXd w(X.rows());
-        X << X_train, leaky_set.X.bottomRows(virtual_rows);
-        Y << e_train, leaky_set.Y.bottomRows(virtual_rows);
-        w << Eigen::VectorXd::Ones(train.NumPoses()), leaky_set.weights.tail(virtual_rows);
-        const bool weighted = config.diffusion.options.weights && learner->SupportsWeights();
-        learner->Train(X, Y, weighted ? w : Eigen::VectorXd());
-        out.training_rows = static_cast<int>(X.rows());
-      } else {
-        learner->Train(X_train, e_train);
-        out.training_rows = train.NumPoses();
-      }
-      out.prediction.geometric = leaky_geometry->Positions(test);
-      out.prediction.residual = learner->Predict(PipelineFeatures(config, test));
-      out.prediction.compensated = out.prediction.geometric + out.prediction.residual;
-      target = leaky_geometry->Residuals(test);
-      out.measured = leaky_geometry->InBase(test).measured;
-      out.nominal_positions = leaky_geometry->NominalPositions(test);
+    // The leak-free pipeline (tuned on the training part when configured), or the leaky
+    // ablation: the same pipeline with the geometric fit and the ID-DE set made on every row.
+    PipelineConfig split_config = config;
+    if (!options.leaky && options.tuning.method != TuningMethod::kNone) {
+      const TunedPipeline tuned =
+          TunePipeline(config, options.tuning, train, options.seed * 1000003ULL + s);
+      split_config = tuned.config;
+      out.tuned = tuned.summary.best_params;
+      out.tuning = tuned.summary;
     }
+    const FittedPipeline fitted =
+        options.leaky ? FittedPipeline::FitWithGeometry(
+                            config, train, *leaky_geometry,
+                            config.diffusion.enabled ? &leaky_set : nullptr)
+        : options.geometries != nullptr
+            ? FittedPipeline::FitWithGeometry(split_config, train, (*options.geometries)[s])
+            : FittedPipeline::Fit(split_config, train);
+    out.prediction = fitted.Predict(test);
+    out.training_rows = fitted.training_rows();
+    const Eigen::MatrixXd target = fitted.geometry().Residuals(test);
+    out.measured = fitted.geometry().InBase(test).measured;
+    out.nominal_positions = fitted.geometry().NominalPositions(test);
     // Every comparison in the base frame of the split's registration (distances do not depend on
     // the frame).
     out.nominal = PositionErrorStats(out.nominal_positions, out.measured);

@@ -20,7 +20,7 @@ TransferResult EvaluateTransfer(const PipelineConfig& config, const PoseDataset&
   }
   TransferResult result;
   const FittedPipeline fitted = FittedPipeline::Fit(config, source);
-  const GeometricStage& geometry = fitted.geometry();
+  const GeometricFit& geometry = fitted.geometry();
   const PipelinePrediction in_sample = fitted.Predict(source);
   result.source_in_sample =
       PositionErrorStats(in_sample.compensated, geometry.InBase(source).measured);

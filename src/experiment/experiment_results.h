@@ -14,7 +14,7 @@
 #include "idcal/evaluation/transfer.h"
 #include "idcal/experiment/config_loader.h"
 #include "idcal/experiment/experiment_config.h"
-#include "idcal/pipeline/term_selection.h"
+#include "idcal/calibration/term_selection.h"
 
 namespace idcal {
 namespace internal {

@@ -145,10 +145,10 @@ void CheckPipelines(const ExperimentConfig& config, const Inputs& in) {
   // written.
   std::vector<int> train_rows(in.num_train);
   for (int i = 0; i < in.num_train; ++i) train_rows[i] = i;
-  GeometricStage::CheckData(config.Pipeline(0, -1), in.data.Subset(train_rows));
+  GeometricFit::CheckData(config.Pipeline(0, -1).Geometry(), in.data.Subset(train_rows));
   for (size_t l = 0; l < config.learners.size(); ++l) {
     try {
-      PipelineFeatures(config.Pipeline(0, static_cast<int>(l)), in.data.Subset({0}));
+      LearnerStage::Features(config.Pipeline(0, static_cast<int>(l)), in.data.Subset({0}));
     } catch (const InputError& e) {
       config.Fail("learners[" + std::to_string(l) + "]", e.message());
     }
@@ -165,10 +165,10 @@ PipelineConfig SplitPipeline(const ExperimentConfig& config, int model, int lear
 
 // The per-split statistics of a model: the uncompensated robot, the model's nominal parameters
 // and the calibrated model on each split's test rows (in the split's base frame).
-void AddHeldOut(const Inputs& in, const std::vector<GeometricStage>& geometries, ModelResult* r) {
+void AddHeldOut(const Inputs& in, const std::vector<GeometricFit>& geometries, ModelResult* r) {
   for (size_t s = 0; s < in.splits.size(); ++s) {
     const PoseDataset test = in.data.Subset(in.splits[s].test);
-    const GeometricStage& stage = geometries[s];
+    const GeometricFit& stage = geometries[s];
     const Eigen::MatrixXd measured = stage.InBase(test).measured;
     r->nominal.push_back(PositionErrorStats(stage.NominalPositions(test), measured));
     const KinematicModel& own = *stage.model();
@@ -185,9 +185,9 @@ void AddHeldOut(const Inputs& in, const std::vector<GeometricStage>& geometries,
 }
 
 // The warnings of the split fits not already in r->warnings, each once, saying in how many splits.
-void AddSplitWarnings(const std::vector<GeometricStage>& geometries, ModelResult* r) {
+void AddSplitWarnings(const std::vector<GeometricFit>& geometries, ModelResult* r) {
   std::vector<std::pair<std::string, int>> seen;
-  for (const GeometricStage& stage : geometries) {
+  for (const GeometricFit& stage : geometries) {
     for (const std::string& w : stage.warnings()) {
       if (std::find(r->warnings.begin(), r->warnings.end(), w) != r->warnings.end()) continue;
       auto it = std::find_if(seen.begin(), seen.end(), [&](const auto& e) { return e.first == w; });
@@ -205,7 +205,7 @@ void AddSplitWarnings(const std::vector<GeometricStage>& geometries, ModelResult
 }
 
 ModelResult EvaluateModel(const ExperimentConfig& config, int m, const Inputs& in,
-                          const std::vector<GeometricStage>& geometries, bool full_fit) {
+                          const std::vector<GeometricFit>& geometries, bool full_fit) {
   ModelResult r;
   r.model = config.models[m];
   if (!full_fit) {
@@ -219,7 +219,7 @@ ModelResult EvaluateModel(const ExperimentConfig& config, int m, const Inputs& i
   for (int i = 0; i < in.num_train; ++i) train_rows[i] = i;
   const PoseDataset train = in.data.Subset(train_rows);
   // Every training row, with the parameters' standard deviations.
-  const GeometricStage full = GeometricStage::Fit(config.Pipeline(m, -1), train);
+  const GeometricFit full = GeometricFit::Fit(config.Pipeline(m, -1).Geometry(), train);
   const KinematicModel& model = *full.model();
   r.num_parameters = model.NumParameters();
   const Eigen::MatrixXd train_measured = full.InBase(train).measured;
@@ -250,7 +250,7 @@ ModelResult EvaluateModel(const ExperimentConfig& config, int m, const Inputs& i
     fixed.calibration.terms = full.selection()->terms;
     fixed.calibration.calibrator.prior.weight = full.selection()->prior_weight;
     fixed.calibration.selection = TermSelectionOptions();
-    const std::vector<GeometricStage> chosen =
+    const std::vector<GeometricFit> chosen =
         FitSplitGeometries(in.data, in.splits, SplitPipeline(fixed, m, -1), config.threads);
     for (size_t s = 0; s < in.splits.size(); ++s) {
       const PoseDataset test = in.data.Subset(in.splits[s].test);
@@ -460,14 +460,14 @@ RunReport RunExperiment(const RunOptions& options) {
     protocol.num_threads = config.threads;
     protocol.progress = options.progress;
     protocol.seed = config.seed;
-    std::vector<GeometricStage> first_geometries;
+    std::vector<GeometricFit> first_geometries;
     // 2. Per model: stage 1 once per split, shared by every learner and variant; for a learning
     // curve, once per training-set size (the last size gives the main tables).
     const auto evaluate = [&](const ExperimentConfig& cell, const Inputs& cell_in, bool full_fit,
                               ExperimentResults* out) {
       for (size_t m = 0; m < cell.models.size(); ++m) {
         const int model = static_cast<int>(m);
-        const std::vector<GeometricStage> geometries = FitSplitGeometries(
+        const std::vector<GeometricFit> geometries = FitSplitGeometries(
             cell_in.data, cell_in.splits, SplitPipeline(cell, model, -1), cell.threads);
         if (cell.residuals == ResidualSource::kCalibration) {
           out->models.push_back(EvaluateModel(cell, model, cell_in, geometries, full_fit));

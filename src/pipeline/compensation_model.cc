@@ -364,7 +364,7 @@ CompensationModel CompensationModel::Load(const std::string& directory) {
   }
   m.pipeline_ = std::make_shared<const FittedPipeline>(FittedPipeline::FitWithGeometry(
       config, m.training_,
-      GeometricStage::FromParameters(config, params, layout, registration.get())));
+      GeometricFit::FromParameters(config.Geometry(), params, layout, registration.get())));
   m.robot_geometry_ = config.calibration.resolved_robot;
 
   const std::string check_path = (fs::path(directory) / kCheckFile).string();

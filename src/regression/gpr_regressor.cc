@@ -13,7 +13,7 @@
 
 #include "idcal/core/error.h"
 #include "idcal/core/random.h"
-#include "idcal/regression/pipeline.h"
+#include "idcal/regression/standardized_regressor.h"
 
 namespace idcal {
 

@@ -220,14 +220,14 @@ TEST(Protocol, PrecomputedGeometriesGiveTheSameResults) {
   const std::vector<TrainTestSplit> splits = RandomSplits(data.NumPoses(), 42, 3, 8);
   ProtocolOptions plain;
   const ProtocolResult a = RunProtocol(data, splits, FastConfig(), plain);
-  const std::vector<GeometricStage> geometries = FitSplitGeometries(data, splits, FastConfig(), 2);
+  const std::vector<GeometricFit> geometries = FitSplitGeometries(data, splits, FastConfig(), 2);
   ProtocolOptions cached = plain;
   cached.geometries = &geometries;
   const ProtocolResult b = RunProtocol(data, splits, FastConfig(), cached);
   for (size_t s = 0; s < splits.size(); ++s) {
     EXPECT_EQ(a.splits[s].prediction.compensated, b.splits[s].prediction.compensated);
   }
-  const std::vector<GeometricStage> wrong(2);
+  const std::vector<GeometricFit> wrong(2);
   cached.geometries = &wrong;
   EXPECT_THROW(RunProtocol(data, splits, FastConfig(), cached), std::invalid_argument);
 }

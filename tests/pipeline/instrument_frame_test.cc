@@ -69,8 +69,8 @@ PipelineConfig Config(PoseFrame frame) {
 
 TEST(InstrumentFrame, CalibrationAgreesWithTheBaseFrameOneOnEveryTestPose) {
   const Sessions s = MakeSessions(TMacUr10());
-  const GeometricStage base = GeometricStage::Fit(Config(PoseFrame::kBase), s.base_train);
-  const GeometricStage tracker = GeometricStage::Fit(Config(PoseFrame::kInstrument), s.tracker_train);
+  const GeometricFit base = GeometricFit::Fit(Config(PoseFrame::kBase).Geometry(), s.base_train);
+  const GeometricFit tracker = GeometricFit::Fit(Config(PoseFrame::kInstrument).Geometry(), s.tracker_train);
   ASSERT_NE(tracker.registration(), nullptr);
   EXPECT_EQ(base.registration(), nullptr);
   // Both predictions in the tracker frame: the base stage's through the true transform, the
@@ -103,7 +103,7 @@ TEST(InstrumentFrame, AToolPointFarFromTheTruthIsNotCalibratedSilently) {
   config.calibration.resolved_robot = std::make_shared<const RobotGeometry>(wrong);
   config.calibration.max_nominal_error = 20.0;
   try {
-    GeometricStage::Fit(config, s.base_train);
+    GeometricFit::Fit(config.Geometry(), s.base_train);
     FAIL() << "a 125 mm tool point error was calibrated";
   } catch (const InputError& e) {
     EXPECT_EQ(e.field(), "calibration.tool_point") << e.what();
@@ -114,7 +114,7 @@ TEST(InstrumentFrame, AToolPointFarFromTheTruthIsNotCalibratedSilently) {
   }
   // Tracker-frame data in the base frame: the message points at data.frame.
   try {
-    GeometricStage::Fit(Config(PoseFrame::kBase), s.tracker_train);
+    GeometricFit::Fit(Config(PoseFrame::kBase).Geometry(), s.tracker_train);
     FAIL();
   } catch (const InputError& e) {
     EXPECT_NE(e.message().find("instrument"), std::string::npos) << e.what();
@@ -122,13 +122,13 @@ TEST(InstrumentFrame, AToolPointFarFromTheTruthIsNotCalibratedSilently) {
   // With the frame registered, a wrong tool start is found and fitted, with a warning.
   PipelineConfig tracker = Config(PoseFrame::kInstrument);
   tracker.calibration.resolved_robot = std::make_shared<const RobotGeometry>(wrong);
-  const GeometricStage stage = GeometricStage::Fit(tracker, s.tracker_train);
+  const GeometricFit stage = GeometricFit::Fit(tracker.Geometry(), s.tracker_train);
   ASSERT_EQ(stage.warnings().size(), 1u);
   EXPECT_LT((stage.registration()->tool_points[0] - TMacUr10().tool_point).norm(), 1.0);
   // Data in metres where millimetres are expected: refused even after the registration.
   PoseDataset metres = s.tracker_train;
   metres.measured /= 1000.0;
-  EXPECT_THROW(GeometricStage::Fit(tracker, metres), InputError);
+  EXPECT_THROW(GeometricFit::Fit(tracker.Geometry(), metres), InputError);
 }
 
 TEST(InstrumentFrame, BundleStoresTheRegistrationAndAnswersInEitherFrame) {

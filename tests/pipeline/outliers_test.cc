@@ -34,7 +34,7 @@ TEST(Outliers, AbsurdCoordinatesAndFarPosesAreInputErrorsAtTheirLine) {
   PoseDataset absurd = data;
   absurd.measured(5, 1) = 1e308;
   try {
-    GeometricStage::Fit(config, absurd);
+    GeometricFit::Fit(config.Geometry(), absurd);
     ADD_FAILURE() << "1e308 mm was calibrated";
   } catch (const InputError& e) {
     EXPECT_EQ(e.line(), data.lines[5]);
@@ -42,19 +42,19 @@ TEST(Outliers, AbsurdCoordinatesAndFarPosesAreInputErrorsAtTheirLine) {
     EXPECT_NE(e.message().find("1e+308"), std::string::npos) << e.what();
   }
   absurd.measured(5, 1) = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_THROW(GeometricStage::Fit(config, absurd), InputError);
+  EXPECT_THROW(GeometricFit::Fit(config.Geometry(), absurd), InputError);
   // 150 mm off in one pose: beyond max_pose_error (100 mm) but not the mean check (50 mm).
   PoseDataset far = data;
   far.measured(7, 2) += 150.0;
   try {
-    GeometricStage::Fit(config, far);
+    GeometricFit::Fit(config.Geometry(), far);
     ADD_FAILURE() << "a pose 150 mm off was calibrated";
   } catch (const InputError& e) {
     EXPECT_EQ(e.line(), data.lines[7]);
     EXPECT_NE(e.message().find("pose " + std::to_string(data.ids[7])), std::string::npos) << e.what();
   }
-  config.calibration.pose_check = "warning";
-  const GeometricStage kept = GeometricStage::Fit(config, far);
+  config.calibration.pose_check = CheckPolicy::kWarning;
+  const GeometricFit kept = GeometricFit::Fit(config.Geometry(), far);
   ASSERT_FALSE(kept.warnings().empty());
   EXPECT_TRUE(Lists(kept.outliers(), data.ids[7]));  // and the report names it
 }
@@ -89,7 +89,7 @@ TEST(Outliers, RejectionRecoversTheCleanFitOnInjectedGrossErrors) {
       bad.push_back(train.ids[k]);
     }
     const auto run = [&](const PipelineConfig& config, const PoseDataset& fit_on, Protocol* p) {
-      const GeometricStage stage = GeometricStage::Fit(config, fit_on);
+      const GeometricFit stage = GeometricFit::Fit(config.Geometry(), fit_on);
       const ErrorStats e = PositionErrorStats(stage.Positions(test), test.measured);
       p->mean += e.mean_mm / splits.size();
       p->max += e.max_mm / splits.size();
@@ -101,7 +101,7 @@ TEST(Outliers, RejectionRecoversTheCleanFitOnInjectedGrossErrors) {
     run(clean_config, train, &clean);
     run(clean_config, corrupted, &plain);
     run(robust, corrupted, &huber);
-    const GeometricStage r = run(reject, corrupted, &rejecting);
+    const GeometricFit r = run(reject, corrupted, &rejecting);
     bool all = true;
     for (long long id : bad) all &= std::find(r.rejected().begin(), r.rejected().end(), id) != r.rejected().end();
     all_rejected += all ? 1 : 0;
@@ -138,7 +138,7 @@ TEST(Outliers, SyntheticRobotWithGrossErrors) {
   PipelineConfig config;
   config.calibration.robot = "ur10";
   config.calibration.reject_outliers = 5.0;
-  const GeometricStage stage = GeometricStage::Fit(config, robot.data);
+  const GeometricFit stage = GeometricFit::Fit(config.Geometry(), robot.data);
   for (long long id : bad) EXPECT_TRUE(Lists(stage.outliers(), id)) << id;
   EXPECT_EQ(stage.rejected().size(), bad.size());
   const PoseDataset test = MeasureSyntheticPoses(*model, robot.true_parameters,

@@ -7,7 +7,7 @@
 #include "idcal/kinematics/model_factory.h"
 #include "idcal/kinematics/synthetic_robot.h"
 #include "idcal/pipeline/fitted_pipeline.h"
-#include "idcal/pipeline/term_selection.h"
+#include "idcal/calibration/term_selection.h"
 
 namespace idcal {
 namespace {
@@ -119,8 +119,8 @@ TEST(TermSelection, AFittedPipelineRecordsItsChoice) {
             TermsLabel(fitted.geometry().selection()->terms));
   EXPECT_EQ(ErrorTermsOf(*fitted.geometry().model()).size(), fitted.config().calibration.terms.size());
   // Re-created from its recorded config and parameters, the stage predicts the same positions.
-  const GeometricStage restored =
-      GeometricStage::FromParameters(fitted.config(), fitted.geometry().parameters());
+  const GeometricFit restored =
+      GeometricFit::FromParameters(fitted.config().Geometry(), fitted.geometry().parameters());
   const PoseDataset test = Poses(true, 10, 50);
   EXPECT_EQ(restored.Positions(test), fitted.geometry().Positions(test));
 }

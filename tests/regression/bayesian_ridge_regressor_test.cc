@@ -15,7 +15,7 @@
 #include "idcal/core/error.h"
 #include "idcal/core/random.h"
 #include "idcal/data/csv_reader.h"
-#include "idcal/regression/pipeline.h"
+#include "idcal/regression/per_axis_regressor.h"
 
 namespace idcal {
 namespace {

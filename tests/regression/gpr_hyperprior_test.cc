@@ -35,7 +35,7 @@ std::vector<Fit> FitSplits(double prior_sd, int splits) {
   std::vector<Fit> fits;
   for (const TrainTestSplit& part : parts) {
     const PoseDataset train = data.Subset(part.train), test = data.Subset(part.test);
-    const GeometricStage stage = GeometricStage::Fit(config, train);
+    const GeometricFit stage = GeometricFit::Fit(config.Geometry(), train);
     const Eigen::MatrixXd e_train = stage.Residuals(train), e_test = stage.Residuals(test);
     const Eigen::RowVectorXd mean = train.q.colwise().mean();
     const Eigen::RowVectorXd scale =

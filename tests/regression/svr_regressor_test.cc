@@ -15,7 +15,8 @@
 #include "idcal/core/error.h"
 #include "idcal/core/random.h"
 #include "idcal/data/csv_reader.h"
-#include "idcal/regression/pipeline.h"
+#include "idcal/regression/per_axis_regressor.h"
+#include "idcal/regression/standardized_regressor.h"
 
 namespace idcal {
 namespace {

@@ -72,7 +72,7 @@ struct ProtocolOptions {
   bool leaky = false;
   // Geometric stages already fitted on each split's training rows (FitSplitGeometries), reused
   // instead of calibrating again; must match `splits` and the configuration's geometry keys.
-  const std::vector<GeometricStage>* geometries = nullptr;
+  const std::vector<GeometricFit>* geometries = nullptr;
   TuningOptions tuning;
   int num_threads = 0;             // splits evaluated concurrently (0 = all cores)
   std::ostream* progress = nullptr;
@@ -106,7 +106,7 @@ struct ProtocolResult {
 std::vector<std::string> MetricNames();
 
 // Stage 1 of every split, fitted on its training rows, in parallel.
-std::vector<GeometricStage> FitSplitGeometries(const PoseDataset& data,
+std::vector<GeometricFit> FitSplitGeometries(const PoseDataset& data,
                                                const std::vector<TrainTestSplit>& splits,
                                                const PipelineConfig& config, int num_threads);
 

@@ -1,4 +1,5 @@
-#include "idcal/regression/pipeline.h"
+#include "idcal/regression/per_axis_regressor.h"
+#include "idcal/regression/standardized_regressor.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "idcal/cli/model_bundle.h"
+#include "idcal/experiment/model_bundle.h"
 
 #include <stdexcept>
 #include <string>
@@ -6,7 +6,6 @@
 #include "idcal/core/error.h"
 
 namespace idcal {
-namespace cli {
 
 void CheckBundleData(const ExperimentConfig& config, const PoseDataset& data) {
   if (config.learners.empty()) {
@@ -16,7 +15,7 @@ void CheckBundleData(const ExperimentConfig& config, const PoseDataset& data) {
     config.Fail("diffusion.enabled", data.source + " has " + std::to_string(data.NumPoses()) +
                                          " pose(s); ID-DE needs at least 2 training poses");
   }
-  GeometricStage::CheckData(config.Pipeline(0, 0), data);
+  GeometricFit::CheckData(config.Pipeline(0, 0).Geometry(), data);
 }
 
 CompensationModel FitBundleModel(const ExperimentConfig& config, const PoseDataset& data) {
@@ -68,5 +67,4 @@ FrameCompensation CompensateInFrame(const CompensationModel& model, const Eigen:
   return out;
 }
 
-}  // namespace cli
 }  // namespace idcal

@@ -2,8 +2,8 @@
 // (idcal.CompensationModel): the checks of the data, the fit of the first model and learner of an
 // experiment, the writing of a bundle that is verified to load back, and one row of a prediction
 // or compensation as the commands report it.
-#ifndef IDCAL_CLI_MODEL_BUNDLE_H_
-#define IDCAL_CLI_MODEL_BUNDLE_H_
+#ifndef IDCAL_EXPERIMENT_MODEL_BUNDLE_H_
+#define IDCAL_EXPERIMENT_MODEL_BUNDLE_H_
 
 #include "idcal/core/run_directory.h"
 #include "idcal/data/dataset.h"
@@ -11,10 +11,9 @@
 #include "idcal/pipeline/compensation_model.h"
 
 namespace idcal {
-namespace cli {
 
 // What makes `data` unusable for a bundle of `config`, before anything is written: no learner,
-// ID-DE on fewer than 2 poses, the registration and the nominal error (GeometricStage::CheckData).
+// ID-DE on fewer than 2 poses, the registration and the nominal error (GeometricFit::CheckData).
 // Throws InputError naming the config key.
 void CheckBundleData(const ExperimentConfig& config, const PoseDataset& data);
 
@@ -50,7 +49,6 @@ FrameCompensation CompensateInFrame(const CompensationModel& model, const Eigen:
                                     const Eigen::VectorXd& seed, const CompensateOptions& options,
                                     PoseFrame frame, const ExtrapolationOptions& extrapolation);
 
-}  // namespace cli
 }  // namespace idcal
 
-#endif  // IDCAL_CLI_MODEL_BUNDLE_H_
+#endif  // IDCAL_EXPERIMENT_MODEL_BUNDLE_H_

@@ -1,4 +1,4 @@
-#include "idcal/pipeline/term_selection.h"
+#include "idcal/calibration/term_selection.h"
 
 #include <cmath>
 #include <limits>
@@ -9,7 +9,7 @@
 #include "idcal/core/error_stats.h"
 #include "idcal/data/dataset.h"
 #include "idcal/data/split.h"
-#include "idcal/pipeline/pipeline_config.h"
+#include "idcal/calibration/geometry_options.h"
 
 namespace idcal {
 

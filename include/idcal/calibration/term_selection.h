@@ -12,8 +12,8 @@
 // fold's held-out poses, each fold calibrated on the rest (same model, options and registered
 // robot). A calibration that fails scores +inf. The log keeps every evaluation. A selection run
 // inside each outer training split is nested: the outer test poses never take part.
-#ifndef IDCAL_PIPELINE_TERM_SELECTION_H_
-#define IDCAL_PIPELINE_TERM_SELECTION_H_
+#ifndef IDCAL_CALIBRATION_TERM_SELECTION_H_
+#define IDCAL_CALIBRATION_TERM_SELECTION_H_
 
 #include <cstdint>
 #include <string>
@@ -66,4 +66,4 @@ std::string TermsLabel(const std::vector<ErrorTermSpec>& terms);
 
 }  // namespace idcal
 
-#endif  // IDCAL_PIPELINE_TERM_SELECTION_H_
+#endif  // IDCAL_CALIBRATION_TERM_SELECTION_H_

@@ -1,0 +1,359 @@
+#include "idcal/calibration/geometric_fit.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include <algorithm>
+#include <sstream>
+#include <stdexcept>
+
+#include "idcal/core/error.h"
+#include "idcal/core/error_stats.h"
+#include "idcal/core/statistics.h"
+#include "idcal/kinematics/model_factory.h"
+#include "pose_checks.h"
+
+namespace idcal {
+namespace {
+
+// The median and robust scale (1.4826 MAD) of residual norms; Z(r) = (r - median) / scale, 0
+// when the scale is 0.
+struct RobustScale {
+  explicit RobustScale(const Eigen::VectorXd& r) {
+    std::vector<double> v(r.data(), r.data() + r.size());
+    median = Median(v);
+    for (double& x : v) x = std::abs(x - median);
+    scale = 1.4826 * Median(v);
+  }
+  double Z(double r) const { return scale > 0 ? (r - median) / scale : 0.0; }
+  double median = 0, scale = 0;
+};
+
+
+// Step 2: the registration of instrument <- base and the tool (instrument frame), or of what the
+// robot description lacks (base frame: further tool points, the tool's orientation). Returns
+// null when none is needed; `robot` becomes the registered robot, `base_train` the training
+// poses in its base frame.
+std::shared_ptr<const Registration> Register(const GeometricFitOptions& options,
+                                             const PoseDataset& train,
+                                             const MeasurementLayout& layout, RobotGeometry* robot,
+                                             PoseDataset* base_train,
+                                             std::vector<std::string>* warnings) {
+  const MeasurementOptions& measurement = options.calibration.calibrator.measurement;
+  if (options.frame != PoseFrame::kInstrument && layout.points <= 1 && !layout.orientation) {
+    return nullptr;
+  }
+  RegistrationOptions registration_options;
+  registration_options.frame = options.frame == PoseFrame::kInstrument;
+  auto registration = std::make_shared<Registration>(
+      RegisterNominal(*robot, train, measurement, registration_options));
+  if (!registration_options.frame) {
+    // Base frame: keep the robot's tool point, take the rest from the registration.
+    registration->tool_points[0] = robot->tool_point;
+  }
+  const double moved = (registration->tool_points[0] - robot->tool_point).norm();
+  if (registration_options.frame && moved > 10.0) {
+    warnings->push_back("the registered tool point " + FormatVector(registration->tool_points[0]) +
+                        " mm is " + FormatMm(moved) + " mm from the robot's " +
+                        FormatVector(robot->tool_point) + " mm");
+  }
+  *robot = registration->Apply(*robot);
+  if (registration_options.frame) *base_train = registration->ToBase(train);
+  return registration;
+}
+
+// Step 6: outliers after the solve `*summary`, reported always; with reject_outliers, dropped
+// and refitted until none is left (at most 10 rounds; `*summary` becomes the last fit).
+void HandleOutliers(const GeometryOptions& geometry, const KinematicModel& model,
+                    const PoseDataset& train, const PoseDataset& base_train,
+                    std::shared_ptr<const CalibrationSummary>* summary,
+                    GeometricFitSummary* out) {
+  const MeasurementOptions& measurement = geometry.calibrator.measurement;
+  std::vector<int> kept(static_cast<size_t>(base_train.NumPoses()));
+  for (int i = 0; i < base_train.NumPoses(); ++i) kept[i] = i;
+  std::vector<bool> dropped(kept.size(), false);
+  const auto residuals = [&](const Eigen::VectorXd& params) {
+    return Eigen::VectorXd(
+        (model.Positions(params, base_train.q) - base_train.measured).rowwise().norm());
+  };
+  const double reject = geometry.reject_outliers;
+  for (int round = 0; reject > 0 && round < 10; ++round) {
+    const Eigen::VectorXd r = residuals((*summary)->parameters);
+    const RobustScale robust(r(kept));
+    std::vector<int> next;
+    for (int i : kept) {
+      if (robust.Z(r(i)) > reject) {
+        dropped[i] = true;
+        out->rejected.push_back(base_train.ids[i]);
+      } else {
+        next.push_back(i);
+      }
+    }
+    if (next.size() == kept.size()) break;
+    if (static_cast<int>(next.size()) < 2) {
+      throw InputError(train.source, 0, "calibration.reject_outliers",
+                       "rejecting beyond " + FormatMm(reject) + " robust std-devs leaves fewer "
+                       "than two poses");
+    }
+    kept = next;
+    *summary = std::make_shared<const CalibrationSummary>(Calibrate(
+        model, MakeMeasurementSet(base_train.Subset(kept), measurement), geometry.calibrator));
+    if (!(*summary)->usable) {
+      throw std::runtime_error("geometric calibration failed after rejecting outliers: " +
+                               (*summary)->message);
+    }
+  }
+  // The scale of the kept poses judges every pose, the rejected ones included.
+  const Eigen::VectorXd r = residuals((*summary)->parameters);
+  const RobustScale robust(r(kept));
+  for (int i = 0; i < base_train.NumPoses(); ++i) {
+    const double z = robust.Z(r(i));
+    if (z > geometry.outlier_threshold || dropped[i]) {
+      const int line = i < static_cast<int>(train.lines.size()) ? train.lines[i] : 0;
+      out->outliers.push_back({base_train.ids[i], line, r(i), z, dropped[i]});
+    }
+  }
+  std::sort(out->outliers.begin(), out->outliers.end(),
+            [](const PoseOutlier& a, const PoseOutlier& b) { return a.z > b.z; });
+}
+
+void AppendResidualRows(const KinematicModel& model, const Eigen::VectorXd& params,
+                        const PoseDataset& data, const char* set, std::ostringstream& out) {
+  const Eigen::MatrixXd calibrated = model.Positions(params, data.q);
+  char buffer[512];
+  for (int i = 0; i < data.NumPoses(); ++i) {
+    const Eigen::Vector3d error = (data.measured.row(i) - calibrated.row(i)).transpose();
+    std::snprintf(buffer, sizeof(buffer), "%lld,%s,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n",
+                  data.ids[i], set, calibrated(i, 0), calibrated(i, 1), calibrated(i, 2),
+                  error(0), error(1), error(2), error.norm());
+    out << buffer;
+  }
+}
+
+
+JsonValue CalibrationMetrics(const KinematicModel& model, const CalibrationSummary& summary,
+                             const CalibratorOptions& options, const PoseDataset& train,
+                             const PoseDataset* test) {
+  const Eigen::VectorXd& nominal = model.NominalParameters();
+  JsonValue out = JsonValue::Object();
+  out.Set("model", model.Name());
+  out.Set("robot", model.RobotName());
+  out.Set("train", ToJson(PositionErrorStats(model.Positions(summary.parameters, train.q),
+                                             train.measured)));
+  out.Set("test", test == nullptr ? JsonValue()
+                                  : ToJson(PositionErrorStats(
+                                        model.Positions(summary.parameters, test->q),
+                                        test->measured)));
+  out.Set("nominal_train",
+          ToJson(PositionErrorStats(model.Positions(nominal, train.q), train.measured)));
+  out.Set("nominal_test", test == nullptr ? JsonValue()
+                                          : ToJson(PositionErrorStats(
+                                                model.Positions(nominal, test->q),
+                                                test->measured)));
+  out.Set("identifiability", ToJson(model, summary.identifiability));
+  JsonValue solver = JsonValue::Object();
+  solver.Set("usable", summary.usable);
+  solver.Set("converged", summary.converged);
+  solver.Set("iterations", summary.iterations);
+  solver.Set("seconds", summary.seconds);
+  solver.Set("total_seconds", summary.total_seconds);
+  solver.Set("initial_cost", summary.initial_cost);
+  solver.Set("final_cost", summary.final_cost);
+  solver.Set("message", summary.message);
+  solver.Set("linear_solver", LinearSolverKindToString(options.linear_solver));
+  solver.Set("loss", LossSpecToString(options.loss));
+  solver.Set("covariance", summary.covariance_ok ? std::string("ok") : summary.covariance_message);
+  out.Set("solver", solver);
+  return out;
+}
+
+}  // namespace
+
+JsonValue OutliersJson(const std::vector<PoseOutlier>& outliers) {
+  JsonValue out = JsonValue::Array();
+  for (const PoseOutlier& o : outliers) {
+    JsonValue entry = JsonValue::Object();
+    entry.Set("id", o.id);
+    entry.Set("line", o.line);
+    entry.Set("residual_mm", o.residual_mm);
+    entry.Set("z", o.z);
+    entry.Set("rejected", o.rejected);
+    out.Push(entry);
+  }
+  return out;
+}
+
+std::string OutliersText(const std::vector<PoseOutlier>& outliers) {
+  std::string out;
+  char buffer[160];
+  for (const PoseOutlier& o : outliers) {
+    std::snprintf(buffer, sizeof(buffer), "pose %lld (line %d): %.3g mm, z %.3g%s", o.id, o.line,
+                  o.residual_mm, o.z, o.rejected ? ", rejected" : "");
+    out += (out.empty() ? "" : "; ") + std::string(buffer);
+  }
+  return out;
+}
+
+GeometricFit GeometricFit::Fit(const Options& options, const PoseDataset& train) {
+  return Run(options, train, /*calibrate=*/true);
+}
+
+void GeometricFit::CheckData(const Options& options, const PoseDataset& train) {
+  Run(options, train, /*calibrate=*/false);
+}
+
+GeometricFit GeometricFit::Run(const Options& options, const PoseDataset& train, bool calibrate) {
+  GeometricFit fit;
+  fit.options_ = options;
+  // Step 0: paper mode.
+  if (options.source == ResidualSource::kColumns) {
+    if (options.frame == PoseFrame::kInstrument) {
+      throw InputError(train.source, 0, "residuals.source",
+                       "paper mode (columns) needs base-frame data (data.frame: base)");
+    }
+    if (!train.residual || !train.calibrated) {
+      throw InputError(train.source, 1, "residual_x",
+                       "residuals: columns needs the residual_* and calibrated_* columns");
+    }
+    fit.nominal_model_ = CreateKinematicModel("dh", options.calibration.Robot());
+    return fit;
+  }
+  // Step 1: the data.
+  RobotGeometry robot = options.calibration.Robot();
+  CheckJoints(train, options.calibration.robot, robot);
+  CheckCoordinates(train);
+  const MeasurementOptions& measurement = options.calibration.calibrator.measurement;
+  const MeasurementLayout layout = measurement.LayoutOf(train);
+  // Step 2: the registration.
+  PoseDataset base_train = train;
+  fit.summary_.registration =
+      Register(options, train, layout, &robot, &base_train, &fit.summary_.warnings);
+  // Step 3: the nominal errors.
+  fit.nominal_model_ = CreateKinematicModel("dh", robot, layout);
+  CheckNominalError(options.calibration, robot, train, base_train, *fit.nominal_model_,
+                    fit.summary_.registration.get());
+  CheckPoseErrors(options.calibration, train, base_train, *fit.nominal_model_,
+                  &fit.summary_.warnings);
+  // Step 4: the term selection.
+  GeometryOptions geometry = options.calibration;
+  if (calibrate && !geometry.IsNominal() && geometry.selection.enabled()) {
+    auto selection = std::make_shared<const TermSelectionResult>(
+        SelectTerms(geometry, robot, layout, base_train, options.seed));
+    geometry.terms = selection->terms;
+    geometry.calibrator.prior.weight = selection->prior_weight;
+    geometry.selection = TermSelectionOptions();
+    fit.summary_.selection = selection;
+  }
+  std::shared_ptr<KinematicModel> model = geometry.CreateModel(robot, layout);
+  fit.params_ = model->NominalParameters();
+  fit.model_ = model;
+  if (!calibrate || geometry.IsNominal()) return fit;
+  // Step 5: the solve.
+  const MeasurementSet measured = MakeMeasurementSet(base_train, measurement);
+  std::shared_ptr<const CalibrationSummary> summary =
+      std::make_shared<const CalibrationSummary>(Calibrate(*model, measured, geometry.calibrator));
+  if (!summary->usable) {
+    throw std::runtime_error("geometric calibration failed: " + summary->message);
+  }
+  CheckPoseCount(geometry, train, robot, *model, measured, *summary, &fit.summary_.warnings);
+  // Step 6: the outliers.
+  HandleOutliers(geometry, *model, train, base_train, &summary, &fit.summary_);
+  fit.params_ = summary->parameters;
+  fit.summary_.calibration = summary;
+  return fit;
+}
+
+GeometricFit GeometricFit::FromParameters(const Options& options,
+                                          const Eigen::VectorXd& parameters,
+                                          const MeasurementLayout& layout,
+                                          const Registration* registration) {
+  if (options.source == ResidualSource::kColumns) {
+    throw InputError("a geometric stage with parameters needs residuals.source: calibration");
+  }
+  GeometricFit fit;
+  fit.options_ = options;
+  RobotGeometry robot = options.calibration.Robot();
+  if (registration != nullptr) {
+    fit.summary_.registration = std::make_shared<const Registration>(*registration);
+    robot = registration->Apply(robot);
+  }
+  if (options.frame == PoseFrame::kInstrument && registration == nullptr) {
+    throw InputError("instrument-frame data need the registration of instrument <- base");
+  }
+  std::shared_ptr<KinematicModel> model = options.calibration.CreateModel(robot, layout);
+  if (parameters.size() != model->NumParameters()) {
+    throw InputError("model '" + model->Name() + "' has " +
+                     std::to_string(model->NumParameters()) + " parameters, got " +
+                     std::to_string(parameters.size()));
+  }
+  fit.nominal_model_ = CreateKinematicModel("dh", robot, layout);
+  fit.params_ = parameters;
+  fit.model_ = model;
+  return fit;
+}
+
+PoseDataset GeometricFit::InBase(const PoseDataset& data) const {
+  if (options_.frame == PoseFrame::kInstrument && summary_.registration != nullptr) {
+    return summary_.registration->ToBase(data);
+  }
+  return data;
+}
+
+Eigen::MatrixXd GeometricFit::Positions(const PoseDataset& data) const {
+  if (options_.source == ResidualSource::kColumns) {
+    if (!data.calibrated) {
+      throw InputError(data.source, 1, "calibrated_x", "paper mode needs the calibrated_* columns");
+    }
+    return *data.calibrated;
+  }
+  if (data.NumJoints() != model_->NumJoints()) {
+    throw InputError(data.source, 1, "q" + std::to_string(data.NumJoints()),
+                     "data have " + std::to_string(data.NumJoints()) + " joints, the model has " +
+                         std::to_string(model_->NumJoints()));
+  }
+  return model_->Positions(params_, data.q);
+}
+
+Eigen::MatrixXd GeometricFit::Residuals(const PoseDataset& data) const {
+  return InBase(data).measured - Positions(data);
+}
+
+Eigen::MatrixXd GeometricFit::NominalPositions(const PoseDataset& data) const {
+  if (options_.frame == PoseFrame::kBase && data.nominal) return *data.nominal;
+  if (nominal_model_ == nullptr) {
+    throw InputError(data.source, 1, "nominal_x",
+                     "paper mode needs the nominal_* columns for the uncompensated robot");
+  }
+  return nominal_model_->Positions(nominal_model_->NominalParameters(), data.q);
+}
+
+JsonValue GeometricFit::ToJson(const PoseDataset& train, const PoseDataset* test) const {
+  if (model_ == nullptr || summary_.calibration == nullptr) {
+    throw std::logic_error("GeometricFit::ToJson needs a fit calibrated by Fit");
+  }
+  const PoseDataset train_base = InBase(train);
+  std::unique_ptr<PoseDataset> test_base;
+  if (test != nullptr) test_base = std::make_unique<PoseDataset>(InBase(*test));
+  JsonValue metrics = CalibrationMetrics(*model_, *summary_.calibration,
+                                         options_.calibration.calibrator, train_base,
+                                         test_base.get());
+  metrics.Set("outliers", OutliersJson(summary_.outliers));
+  if (!summary_.warnings.empty()) {
+    JsonValue warnings = JsonValue::Array();
+    for (const std::string& w : summary_.warnings) warnings.Push(w);
+    metrics.Set("warnings", warnings);
+  }
+  if (summary_.registration != nullptr) metrics.Set("registration", summary_.registration->ToJson());
+  return metrics;
+}
+
+std::string ResidualsCsv(const KinematicModel& model, const Eigen::VectorXd& params,
+                         const PoseDataset& train, const PoseDataset* test) {
+  std::ostringstream out;
+  out << "id,set,calibrated_x,calibrated_y,calibrated_z,error_x,error_y,error_z,error_norm\n";
+  AppendResidualRows(model, params, train, "train", out);
+  if (test != nullptr) AppendResidualRows(model, params, *test, "test", out);
+  return out.str();
+}
+
+}  // namespace idcal

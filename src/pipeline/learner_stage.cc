@@ -1,0 +1,69 @@
+#include "idcal/pipeline/learner_stage.h"
+
+#include <string>
+#include <vector>
+
+#include "idcal/core/error.h"
+#include "idcal/pipeline/feature_transform.h"
+#include "idcal/regression/per_axis_regressor.h"
+#include "idcal/regression/regressor_factory.h"
+
+namespace idcal {
+
+std::unique_ptr<Regressor> LearnerStage::MakeLearner(const PipelineConfig& config, int num_axes) {
+  const LearnerSpec& learner = config.learner;
+  if (config.axis_params.empty()) return CreatePerAxisRegressor(learner.name, learner.params);
+  if (static_cast<int>(config.axis_params.size()) != num_axes) {
+    throw InputError("learner '" + learner.name + "': " +
+                     std::to_string(config.axis_params.size()) + " per-axis settings for " +
+                     std::to_string(num_axes) + " axes");
+  }
+  std::vector<std::unique_ptr<Regressor>> axes;
+  for (const ParamMap& params : config.axis_params) {
+    axes.push_back(CreateRegressor(learner.name, params));
+  }
+  return std::make_unique<PerAxisRegressor>(std::move(axes));
+}
+
+Eigen::MatrixXd LearnerStage::Features(const PipelineConfig& config, const PoseDataset& data) {
+  const RobotGeometry robot = config.calibration.Robot();
+  FeatureContext context;
+  context.robot = &robot;
+  return ComputeFeatures(config.learner.features, data, context);
+}
+
+LearnerStage LearnerStage::Fit(const PipelineConfig& config, const Eigen::MatrixXd& X,
+                               const Eigen::MatrixXd& Y, const EnhancedSet* extra) {
+  LearnerStage stage;
+  stage.learner_ = MakeLearner(config, static_cast<int>(Y.cols()));
+  if (!config.diffusion.enabled) {
+    stage.learner_->Train(X, Y);
+    stage.training_rows_ = static_cast<int>(X.rows());
+    return stage;
+  }
+  EnhancedSet own;
+  if (extra == nullptr) {
+    if (X.rows() < 2) {
+      throw InputError("ID-DE (diffusion.enabled) needs at least 2 training poses, got " +
+                       std::to_string(X.rows()) + ": measure more poses or disable it");
+    }
+    DiffusionOptions options = config.diffusion.options;
+    options.seed = config.seed;
+    own = EnhanceTrainingSet(X, Y, options);
+    extra = &own;
+  }
+  // The real rows, then the virtual rows of the set.
+  const Eigen::Index virtual_rows = extra->NumRows() - extra->num_real;
+  Eigen::MatrixXd rows_X(X.rows() + virtual_rows, X.cols());
+  Eigen::MatrixXd rows_Y(rows_X.rows(), Y.cols());
+  Eigen::VectorXd weights(rows_X.rows());
+  rows_X << X, extra->X.bottomRows(virtual_rows);
+  rows_Y << Y, extra->Y.bottomRows(virtual_rows);
+  weights << Eigen::VectorXd::Ones(X.rows()), extra->weights.tail(virtual_rows);
+  const bool weighted = config.diffusion.options.weights && stage.learner_->SupportsWeights();
+  stage.learner_->Train(rows_X, rows_Y, weighted ? weights : Eigen::VectorXd());
+  stage.training_rows_ = static_cast<int>(rows_X.rows());
+  return stage;
+}
+
+}  // namespace idcal
