@@ -167,6 +167,11 @@ add_library(idcal_experiment
   experiment/config_loader.cc
   experiment/config_docs.cc
   experiment/runner.cc
+  experiment/study.cc
+  experiment/study_splits.cc
+  experiment/study_learning_curve.cc
+  experiment/study_transfer.cc
+  experiment/study_ablation.cc
   experiment/metrics_writer.cc
   experiment/report_writer.cc
   experiment/figure_writer.cc

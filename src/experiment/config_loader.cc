@@ -10,6 +10,7 @@
 #include "idcal/core/error.h"
 #include "idcal/experiment/robot_loader.h"
 #include "idcal/yaml/yaml_reader.h"
+#include "study.h"
 
 namespace idcal {
 namespace {
@@ -118,23 +119,6 @@ void CheckAcrossKeys(const ExperimentConfig& config) {
   if (config.split.kind == SplitKind::kHoldout && config.data.test.empty()) {
     config.Fail("split.kind", "'holdout' needs data.test (the table to test on)");
   }
-  if (!config.learning_curve.train_sizes.empty()) {
-    const char* key = "learning_curve.train_sizes";
-    if (config.split.kind != SplitKind::kRepeatedRandom || config.split.test_size <= 0 ||
-        !config.data.test.empty()) {
-      config.Fail(key, "a learning curve needs split.kind repeated_random with split.test_size > 0 "
-                       "(one fixed test set) and no data.test");
-    }
-    if (!config.ablation.axes.empty()) config.Fail(key, "a learning curve does not combine with an ablation");
-  }
-  if (!config.transfer.target.empty()) {
-    const char* key = "transfer.target";
-    if (!config.data.test.empty() || !config.ablation.axes.empty() ||
-        !config.learning_curve.train_sizes.empty() || config.learners.empty()) {
-      config.Fail(key, "a transfer study fits on all of data.train and needs a learner; it does "
-                       "not combine with data.test, an ablation or a learning curve");
-    }
-  }
   std::set<std::string> models;
   for (const std::string& model : config.models) {
     if (!models.insert(model).second) {
@@ -218,49 +202,6 @@ void CheckAcrossKeys(const ExperimentConfig& config) {
 
 // Every ablation value, applied as an override to the config without its ablation section, must
 // give a valid config; the grid must stay within kMaxAblationCells.
-void CheckAblation(const ExperimentConfig& config) {
-  long long cells = config.ablation.axes.empty() ? 0 : 1;
-  for (const auto& axis : config.ablation.axes) {
-    const std::string field = "ablation." + axis.first;
-    std::vector<std::string> segments;
-    if (!ResolveSegments(axis.first, &segments) || axis.first.rfind("ablation", 0) == 0) {
-      config.Fail(field, "unknown ablation axis '" + axis.first +
-                             "' (an axis is a config key such as diffusion.mu, "
-                             "diffusion.samples, learners)");
-    }
-    if (axis.second.empty()) config.Fail(field, "needs at least one value");
-    cells *= static_cast<long long>(axis.second.size());
-    if (cells > kMaxAblationCells) {
-      config.Fail(field, "the ablation grid has more than " + std::to_string(kMaxAblationCells) +
-                             " cells");
-    }
-  }
-  if (config.ablation.tuned && config.tuning.method == TuningMethod::kNone) {
-    config.Fail("ablation.tuned", "a tuned ablation needs tuning.method grid or nlopt");
-  }
-  if (!config.ablation.axes.empty() && config.learners.empty()) {
-    config.Fail("ablation", "an ablation needs at least one learner");
-  }
-  ConfigNode base = config.tree;
-  base.Remove("ablation");
-  for (const auto& axis : config.ablation.axes) {
-    const std::string field = "ablation." + axis.first;
-    for (const ConfigNode& value : axis.second) {
-      ConfigNode cell = base;
-      ConfigNode item = value;
-      item.SetOrigin("--set " + axis.first, axis.first);
-      SetPath(&cell, SplitKeyPath(axis.first), std::move(item));
-      try {
-        Build(cell, config.source, /*check_ablation=*/false);
-      } catch (const InputError& e) {
-        const bool here = e.field() == "--set " + axis.first;
-        config.Fail(field, "value " + ToFlowYamlText(value) + ": " +
-                               (here ? "" : e.field() + ": ") + e.message());
-      }
-    }
-  }
-}
-
 ExperimentConfig Build(const ConfigNode& tree, const std::string& source, bool check_ablation) {
   ExperimentConfig config;
   config.source = source;
@@ -281,7 +222,7 @@ ExperimentConfig Build(const ConfigNode& tree, const std::string& source, bool c
   config.split.seed = config.seed;
   config.tree = tree;
   CheckAcrossKeys(config);
-  if (check_ablation) CheckAblation(config);
+  internal::ValidateStudies(config, check_ablation);
   return config;
 }
 
@@ -339,6 +280,21 @@ std::vector<AblationCell> AblationCells(const ExperimentConfig& config) {
     cells.push_back(std::move(cell));
   }
   return cells;
+}
+
+bool IsOverridableKey(const std::string& path) {
+  std::vector<std::string> segments;
+  return ResolveSegments(path, &segments);
+}
+
+ExperimentConfig WithKey(const ExperimentConfig& config, const std::string& path,
+                         const ConfigNode& value, const std::string& origin) {
+  ConfigNode tree = config.tree;
+  tree.Remove("ablation");
+  ConfigNode item = value;
+  item.SetOrigin(origin, path);
+  SetPath(&tree, SplitKeyPath(path), std::move(item));
+  return Build(tree, config.source, /*check_ablation=*/false);
 }
 
 ConfigOverride ParseSetArgument(const std::string& argument) {

@@ -115,8 +115,6 @@ std::string SelectionCsv(const ExperimentResults& results);
 // Writes figures/ (PNG through gnuplot, with the CSV and script behind each).
 void WriteFigures(const ExperimentResults& results, RunDirectory* run);
 
-// Writes tables/ and (when config.outputs.figures) figures/; returns the main table as Markdown.
-std::string WriteTablesAndFigures(const ExperimentResults& results, RunDirectory* run);
 
 }  // namespace internal
 }  // namespace idcal

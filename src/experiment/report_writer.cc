@@ -6,6 +6,7 @@
 #include <set>
 
 #include "experiment_results.h"
+#include "study.h"
 #include "idcal/core/statistics.h"
 #include "idcal/report/figure.h"
 #include "idcal/report/table.h"
@@ -448,7 +449,7 @@ ResultTable TransferTable(const ExperimentResults& results, bool max) {
 
 }  // namespace
 
-std::string WriteTablesAndFigures(const ExperimentResults& results, RunDirectory* run) {
+std::string WriteSplitsTables(const ExperimentResults& results, RunDirectory* run) {
   std::string summary;
   if (!results.models.empty()) {
     const ResultTable calibration = CalibrationTable(results);
@@ -472,29 +473,34 @@ std::string WriteTablesAndFigures(const ExperimentResults& results, RunDirectory
     const VariantResult* main = FirstVariant(results, "idde");
     if (main == nullptr) main = &results.variants.front();
     WriteTable(PerAxisTable(results, *main), run);
-    if (!results.ablation.empty()) {
-      WriteTable(AblationTable(results, false), run);
-      WriteTable(AblationTable(results, true), run);
-      WriteTable(AblationErrorTable(results), run);
-      if (results.ablation.size() > 1) WriteTable(AblationPairedTable(results), run);
-    }
     summary = learners.ToMarkdown();
     if (leaky) summary += "\n" + LeakyTable(results).ToMarkdown();
   }
-  if (!results.transfer.empty()) {
-    const ResultTable transfer = TransferTable(results, false);
-    WriteTable(transfer, run);
-    WriteTable(TransferTable(results, true), run);
-    summary = transfer.ToMarkdown();
-  }
-  if (!results.learning_curve.empty()) {
-    const ResultTable curve = LearningCurveTable(results, false);
-    WriteTable(curve, run);
-    WriteTable(LearningCurveTable(results, true), run);
-    summary = curve.ToMarkdown();
-  }
-  if (results.config.outputs.figures) WriteFigures(results, run);
   return summary;
+}
+
+void WriteAblationTables(const ExperimentResults& results, RunDirectory* run) {
+  if (results.variants.empty() || results.ablation.empty()) return;
+  WriteTable(AblationTable(results, false), run);
+  WriteTable(AblationTable(results, true), run);
+  WriteTable(AblationErrorTable(results), run);
+  if (results.ablation.size() > 1) WriteTable(AblationPairedTable(results), run);
+}
+
+std::string WriteTransferTables(const ExperimentResults& results, RunDirectory* run) {
+  if (results.transfer.empty()) return "";
+  const ResultTable transfer = TransferTable(results, false);
+  WriteTable(transfer, run);
+  WriteTable(TransferTable(results, true), run);
+  return transfer.ToMarkdown();
+}
+
+std::string WriteLearningCurveTables(const ExperimentResults& results, RunDirectory* run) {
+  if (results.learning_curve.empty()) return "";
+  const ResultTable curve = LearningCurveTable(results, false);
+  WriteTable(curve, run);
+  WriteTable(LearningCurveTable(results, true), run);
+  return curve.ToMarkdown();
 }
 
 }  // namespace internal

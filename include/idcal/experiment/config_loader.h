@@ -42,6 +42,15 @@ struct AblationCell {
 // Every combination of the ablation axes, last axis fastest.
 std::vector<AblationCell> AblationCells(const ExperimentConfig& config);
 
+// Whether `path` is a key that a --set override or an ablation axis can address.
+bool IsOverridableKey(const std::string& path);
+
+// `config` with the key `path` of its tree set to `value` (named `origin` in messages) and
+// without its ablation section, read and checked as a config file is (the ablation's own checks
+// aside). Throws InputError.
+ExperimentConfig WithKey(const ExperimentConfig& config, const std::string& path,
+                         const ConfigNode& value, const std::string& origin);
+
 // Parses "key=value" (the value is YAML). Throws InputError on a missing '='.
 ConfigOverride ParseSetArgument(const std::string& argument);
 
