@@ -10,6 +10,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "idcal/core/error.h"
+#include "idcal/core/random.h"
 
 namespace idcal {
 
@@ -19,6 +20,51 @@ const EnumNames<PoseCriterion>& PoseCriterionNames() {
       {PoseCriterion::kO2, "o2"}, {PoseCriterion::kO3, "o3"}, {PoseCriterion::kO4, "o4"},
       {PoseCriterion::kMaximin, "maximin"}};
   return names;
+}
+
+void PoseSelectionOptions::DeclareFields(FieldVisitor* v) {
+  VisitEnum(v, Field("criterion", "what the chosen poses maximise (d: log det, e: smallest "
+                                  "eigenvalue, o1-o4: observability indices, maximin: spread in "
+                                  "joint space)"),
+            PoseCriterionNames(), &criterion);
+  v->Visit(Field("count", "poses to choose (besides the kept ones)").Min(1), &count);
+  v->Visit(Field("exchange", "after the greedy forward selection, an exchange pass"), &exchange);
+  v->Visit(Field("max_passes", "exchange passes at most").Range(1, 1000), &max_passes);
+  v->Visit(Field("shortlist", "candidates scored exactly per step (e, o2-o4)").Range(1, 100000),
+           &shortlist);
+}
+
+const EnumNames<PoseSampling>& PoseSamplingNames() {
+  static const EnumNames<PoseSampling> names = {{PoseSampling::kUniform, "uniform"},
+                                                {PoseSampling::kLatinHypercube, "lhs"}};
+  return names;
+}
+
+void PoseGenerationOptions::DeclareFields(FieldVisitor* v) {
+  v->Visit(Field("count", "candidates to generate inside the robot's joint limits (0 = none)")
+               .Range(0, 1000000),
+           &count);
+  VisitEnum(v, Field("sampling", "how candidates are generated: uniform or a Latin hypercube"),
+            PoseSamplingNames(), &sampling);
+  v->Visit(Field("seed", "seed of the generated candidates"), &seed);
+}
+
+Eigen::MatrixXd GeneratePoses(const RobotGeometry& robot, const PoseGenerationOptions& options) {
+  const int n = robot.NumJoints(), count = options.count;
+  Rng rng(options.seed);
+  Eigen::MatrixXd q(count, n);
+  for (int j = 0; j < n; ++j) {
+    const double lo = robot.lower[j], hi = robot.upper[j];
+    if (options.sampling == PoseSampling::kUniform) {
+      for (int i = 0; i < count; ++i) q(i, j) = rng.Uniform(lo, hi);
+    } else {
+      const std::vector<int> strata = rng.Permutation(count);
+      for (int i = 0; i < count; ++i) {
+        q(i, j) = lo + (hi - lo) * (strata[i] + rng.Uniform(0.0, 1.0)) / count;
+      }
+    }
+  }
+  return q;
 }
 
 namespace {

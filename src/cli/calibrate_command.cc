@@ -7,6 +7,7 @@
 #include "idcal/calibration/calibration_yaml.h"
 #include "idcal/calibration/geometric_fit.h"
 #include "idcal/cli/commands.h"
+#include "idcal/cli/flags.h"
 #include "idcal/core/error.h"
 #include "idcal/core/run_directory.h"
 #include "idcal/data/csv_reader.h"
@@ -18,79 +19,33 @@ namespace idcal {
 namespace cli {
 namespace {
 
-// A flag that sets a config key.
-struct KeyFlag {
-  const char* flag;
-  const char* key;
-  const char* placeholder;
-  bool required;
-  bool list;  // comma-separated on the command line, a YAML list for the key
-};
-
-const std::vector<KeyFlag>& CalibrateKeyFlags() {
-  static const std::vector<KeyFlag> flags = {
-      {"train", "data.train", "FILE", true, false},
-      {"test", "data.test", "FILE", false, false},
-      {"dialect", "data.dialect", "FILE", false, false},
-      {"frame", "data.frame", "base|instrument", false, false},
-      {"model", "calibration.model", "NAME", true, false},
-      {"robot", "calibration.robot", "NAME|FILE", false, false},
-      {"base-link", "calibration.base_link", "LINK", false, false},
-      {"tip-link", "calibration.tip_link", "LINK", false, false},
-      {"tool-point", "calibration.tool_point", "X,Y,Z", false, true},
-      {"orientation", "calibration.orientation", "true|false", false, false},
-      {"weighting", "calibration.weighting", "none|std", false, false},
-      {"loss", "calibration.loss", "KIND[:SCALE]", false, false},
-      {"solver", "calibration.solver", "NAME", false, false},
-      {"max-iterations", "calibration.max_iterations", "N", false, false},
-      {"fix", "calibration.fix", "NAMES", false, true},
-      {"reject-outliers", "calibration.reject_outliers", "K", false, false},
-      {"pose-check", "calibration.pose_check", "error|warning", false, false},
-  };
-  return flags;
-}
-
-// YAML for a comma-separated flag value: [a, b] (names quoted, numbers as written).
-std::string ListValue(const std::vector<std::string>& items, bool numbers) {
-  std::string text = "[";
-  for (size_t i = 0; i < items.size(); ++i) {
-    text += (i > 0 ? ", " : "") + (numbers ? items[i] : ToFlowYamlText(ConfigNode::String(items[i])));
-  }
-  return text + "]";
-}
-
-const DescribedField& KeyField(const KeyFlag& flag) {
-  static const std::vector<DescribedField> fields = [] {
+// The flags of `calibrate`: config keys of an experiment.
+const DeclaredFlags& CalibrateFlags() {
+  static const DeclaredFlags flags = [] {
     ExperimentConfig defaults;
-    return DescribeFields(FieldsOf(&defaults));
+    return DeclaredFlags(
+        {
+            KeyFlag("train", "data.train", "FILE").Required(),
+            KeyFlag("test", "data.test", "FILE"),
+            KeyFlag("dialect", "data.dialect", "FILE"),
+            KeyFlag("frame", "data.frame", "base|instrument"),
+            KeyFlag("model", "calibration.model", "NAME").Required(),
+            KeyFlag("robot", "calibration.robot", "NAME|FILE"),
+            KeyFlag("base-link", "calibration.base_link", "LINK"),
+            KeyFlag("tip-link", "calibration.tip_link", "LINK"),
+            KeyFlag("tool-point", "calibration.tool_point", "X,Y,Z").List(),
+            KeyFlag("orientation", "calibration.orientation", "true|false"),
+            KeyFlag("weighting", "calibration.weighting", "none|std"),
+            KeyFlag("loss", "calibration.loss", "KIND[:SCALE]"),
+            KeyFlag("solver", "calibration.solver", "NAME"),
+            KeyFlag("max-iterations", "calibration.max_iterations", "N"),
+            KeyFlag("fix", "calibration.fix", "NAMES").List(),
+            KeyFlag("reject-outliers", "calibration.reject_outliers", "K"),
+            KeyFlag("pose-check", "calibration.pose_check", "error|warning"),
+        },
+        FieldsOf(&defaults));
   }();
-  for (const DescribedField& field : fields) {
-    if (field.path == flag.key) return field;
-  }
-  throw std::logic_error(std::string("calibrate: no config key ") + flag.key);
-}
-
-// The flag's help and default, from the key's declaration.
-FlagSpec FlagFor(const KeyFlag& flag) {
-  {
-    const DescribedField& field = KeyField(flag);
-    std::string help = field.spec.description + " (key " + flag.key + ")";
-    const std::string allowed = AllowedText(field.spec);
-    if (!allowed.empty()) help += ": " + allowed;
-    std::string default_text = flag.required || field.default_text == "null" ? "" : field.default_text;
-    if (flag.list && default_text == "[]") default_text = "";
-    return {flag.flag, flag.placeholder, help, default_text, flag.required};
-  }
-}
-
-// The flag's value as YAML: names and paths as strings whatever they look like, numbers as
-// written, lists from comma-separated items.
-std::string FlagValue(const KeyFlag& flag, const FlagSet& flags) {
-  const FieldKind kind = KeyField(flag).spec.kind;
-  if (flag.list) return ListValue(flags.GetList(flag.flag), kind == FieldKind::kNumberList);
-  const bool text = kind == FieldKind::kString || kind == FieldKind::kPath ||
-                    kind == FieldKind::kChoice;
-  return text ? ToFlowYamlText(ConfigNode::String(flags.Get(flag.flag))) : flags.Get(flag.flag);
+  return flags;
 }
 
 }  // namespace
@@ -104,7 +59,7 @@ int RunCalibrate(const std::vector<std::string>& input, std::ostream& out) {
                 "parameters and held fixed. Writes calibration.yaml, residuals.csv and\n"
                 "metrics.json (errors in the base frame) into a new directory. Each flag sets the\n"
                 "config key it names; --set KEY=VALUE sets any other key.");
-  for (const KeyFlag& flag : CalibrateKeyFlags()) flags.Add(FlagFor(flag));
+  CalibrateFlags().AddTo(&flags);
   flags.Add({"set", "KEY=VALUE", "set a config key, e.g. calibration.rank_tolerance=1e-5 "
                                  "(repeatable)", ""})
       .Add({"out", "DIR", "new output directory (written atomically)", "", true})
@@ -120,11 +75,7 @@ int RunCalibrate(const std::vector<std::string>& input, std::ostream& out) {
     out << flags.Help();
     return kExitOk;
   }
-  std::vector<ConfigOverride> overrides;
-  for (const KeyFlag& flag : CalibrateKeyFlags()) {
-    if (!flags.Has(flag.flag)) continue;
-    overrides.push_back({flag.key, FlagValue(flag, flags), std::string("--") + flag.flag});
-  }
+  std::vector<ConfigOverride> overrides = CalibrateFlags().Overrides(flags);
   for (const ConfigOverride& o : positional.overrides) overrides.push_back(o);
   const ExperimentConfig config = ParseExperimentConfig("", "idcal calibrate", overrides);
   const PipelineConfig pipeline = config.Pipeline(0, -1);

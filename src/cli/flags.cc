@@ -6,7 +6,9 @@
 #include <sstream>
 #include <utility>
 
+#include "idcal/core/config_node.h"
 #include "idcal/core/error.h"
+#include "idcal/yaml/yaml_reader.h"
 
 namespace idcal {
 namespace cli {
@@ -139,6 +141,129 @@ std::string FlagSet::Help() const {
   }
   out << "  --help                    show this help\n";
   return out.str();
+}
+
+DeclaredFlags::DeclaredFlags(std::vector<KeyFlag> flags, const DeclareFn& declare)
+    : flags_(std::move(flags)), fields_(DescribeFields(declare)) {
+  for (const KeyFlag& flag : flags_) FieldOf(flag);
+}
+
+const DescribedField& DeclaredFlags::FieldOf(const KeyFlag& flag) const {
+  for (const DescribedField& field : fields_) {
+    if (field.path == flag.key) return field;
+  }
+  throw std::logic_error("--" + flag.flag + ": no declared key " + flag.key);
+}
+
+bool DeclaredFlags::Declares(const std::string& key) const {
+  for (const DescribedField& field : fields_) {
+    if (field.path == key) return true;
+    const bool open = field.spec.kind == FieldKind::kSection ||
+                      field.spec.kind == FieldKind::kParams ||
+                      field.spec.kind == FieldKind::kValueLists;
+    if (open && key.rfind(field.path + ".", 0) == 0) return true;
+  }
+  return false;
+}
+
+namespace {
+
+// "N", "X", "FILE", "true|false" or the choices "a|b|c".
+std::string PlaceholderOf(const FieldSpec& spec) {
+  if (!spec.choices.empty()) {
+    std::string text;
+    for (const std::string& c : spec.choices) text += (text.empty() ? "" : "|") + c;
+    return text;
+  }
+  switch (spec.kind) {
+    case FieldKind::kBool:
+      return "true|false";
+    case FieldKind::kInt:
+      return "N";
+    case FieldKind::kDouble:
+      return "X";
+    case FieldKind::kPath:
+      return "FILE";
+    case FieldKind::kNumberList:
+    case FieldKind::kIntList:
+      return "A,B,..";
+    case FieldKind::kNameList:
+      return "NAMES";
+    default:
+      return "VALUE";
+  }
+}
+
+}  // namespace
+
+void DeclaredFlags::AddTo(FlagSet* set) const {
+  for (const KeyFlag& flag : flags_) {
+    const DescribedField& field = FieldOf(flag);
+    std::string help = field.spec.description + " (key " + flag.key + ")";
+    const std::string allowed = AllowedText(field.spec);
+    if (!flag.switch_value.empty()) {
+      help = field.spec.description + " (sets key " + flag.key + ": " + flag.switch_value + ")";
+    } else if (!allowed.empty()) {
+      help += ": " + allowed;
+    }
+    std::string default_text =
+        flag.required || field.default_text == "null" || field.default_text == "\"\""
+            ? ""
+            : field.default_text;
+    if (flag.list && default_text == "[]") default_text = "";
+    if (!flag.switch_value.empty()) default_text = "";
+    const std::string placeholder =
+        !flag.switch_value.empty() ? ""
+        : flag.placeholder.empty() ? PlaceholderOf(field.spec)
+                                   : flag.placeholder;
+    set->Add({flag.flag, placeholder, help, default_text, flag.required});
+  }
+}
+
+std::vector<ConfigOverride> DeclaredFlags::Overrides(const FlagSet& set) const {
+  std::vector<ConfigOverride> out;
+  for (const KeyFlag& flag : flags_) {
+    if (!set.Has(flag.flag)) continue;
+    const FieldKind kind = FieldOf(flag).spec.kind;
+    std::string value;
+    if (!flag.switch_value.empty()) {
+      value = flag.switch_value;
+    } else if (flag.list) {
+      const bool numbers = kind == FieldKind::kNumberList || kind == FieldKind::kIntList;
+      const std::vector<std::string> items = set.GetList(flag.flag);
+      value = "[";
+      for (size_t i = 0; i < items.size(); ++i) {
+        value += (i > 0 ? ", " : "") +
+                 (numbers ? items[i] : ToFlowYamlText(ConfigNode::String(items[i])));
+      }
+      value += "]";
+    } else {
+      const bool text = kind == FieldKind::kString || kind == FieldKind::kPath ||
+                        kind == FieldKind::kChoice;
+      value = text ? ToFlowYamlText(ConfigNode::String(set.Get(flag.flag))) : set.Get(flag.flag);
+    }
+    out.push_back({flag.key, value, "--" + flag.flag});
+  }
+  return out;
+}
+
+void ReadOverrides(const std::vector<ConfigOverride>& overrides, const DeclareFn& declare,
+                   const std::string& source) {
+  ConfigNode root = ConfigNode::Map();
+  for (const ConfigOverride& item : overrides) {
+    const std::string origin = item.origin.empty() ? "--set " + item.path : item.origin;
+    ConfigNode value;
+    try {
+      value = ParseYaml(item.value, origin);
+    } catch (const InputError& e) {
+      throw InputError(source, 0, origin, "YAML syntax error in the value: " + e.message());
+    }
+    value.SetOrigin(origin, item.path);
+    SetPath(&root, SplitKeyPath(item.path), std::move(value));
+  }
+  TreeReadOptions options;
+  options.file = source;
+  ReadTree(root, declare, options);
 }
 
 }  // namespace cli

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "idcal/cli/commands.h"
+#include "idcal/cli/flags.h"
 #include "idcal/experiment/model_bundle.h"
 #include "idcal/core/error.h"
 #include "idcal/core/run_directory.h"
@@ -27,21 +28,101 @@ namespace cli {
 namespace {
 
 
-void AddExtrapolationFlags(FlagSet* flags) {
-  const ExtrapolationOptions defaults;
-  flags->Add({"joint-margin", "RAD", "flag joint vectors beyond the training poses' range of a "
-                                     "joint by more than this", FormatNumber(defaults.joint_margin)})
-      .Add({"max-std", "MM", "flag predictions whose residual std-dev (learners with a variance) "
-                             "exceeds this", FormatNumber(defaults.max_stddev_mm)});
+// The keys of `predict` and `compensate` (flags and --set KEY=VALUE address them).
+struct UseOptions {
+  std::string model;        // the bundle directory
+  std::string joints;       // predict: CSV of joint vectors
+  std::string targets;      // compensate: CSV of targets
+  std::string seed_joints;  // compensate: CSV of start joints
+  PoseFrame frame = PoseFrame::kBase;
+  ExtrapolationOptions extrapolation;
+  CompensateOptions compensate;
+
+  void DeclareFields(FieldVisitor* v) {
+    v->Visit(Field("model", "model bundle directory (idcal fit)").Path(), &model);
+    v->Visit(Field("joints", "predict: CSV with q1..qn [rad] (and optionally id)").Path(),
+             &joints);
+    v->Visit(Field("targets", "compensate: CSV with x, y, z [mm] (and optionally id)").Path(),
+             &targets);
+    v->Visit(Field("seed_joints", "compensate: CSV with q1..qn per target to start from (empty: "
+                                  "the nearest training pose)")
+                 .Path(),
+             &seed_joints);
+    VisitEnum(v, Field("frame", "frame of the positions read and written (instrument: the "
+                                "registered tracker frame of a bundle fitted on tracker data; "
+                                "compensate's nominal_target is always in the base frame)"),
+              PoseFrameNames(), &frame);
+    v->Section(Field("extrapolation", "when a joint vector or prediction is flagged as "
+                                      "extrapolating"),
+               FieldsOf(&extrapolation));
+    v->Section(Field("compensate", "the search for the joint command"), FieldsOf(&compensate));
+  }
+};
+
+const DeclaredFlags& UseFlags(bool compensate) {
+  const auto make = [](bool with_compensate) {
+    UseOptions defaults;
+    std::vector<KeyFlag> flags = {KeyFlag("model", "model", "DIR").Required()};
+    if (with_compensate) {
+      flags.push_back(KeyFlag("targets", "targets", "FILE").Required());
+      flags.push_back(KeyFlag("seed-joints", "seed_joints", "FILE"));
+      flags.push_back(KeyFlag("tolerance", "compensate.tolerance_mm", "MM"));
+    } else {
+      flags.push_back(KeyFlag("joints", "joints", "FILE").Required());
+    }
+    flags.push_back(KeyFlag("frame", "frame"));
+    flags.push_back(KeyFlag("joint-margin", "extrapolation.joint_margin", "RAD"));
+    flags.push_back(KeyFlag("max-std", "extrapolation.max_stddev_mm", "MM"));
+    return DeclaredFlags(flags, FieldsOf(&defaults));
+  };
+  static const DeclaredFlags predict = make(false), compensating = make(true);
+  return compensate ? compensating : predict;
 }
 
-ExtrapolationOptions ExtrapolationFlags(const FlagSet& flags) {
-  ExtrapolationOptions options;
-  options.joint_margin = flags.GetDouble("joint-margin");
-  options.max_stddev_mm = flags.GetDouble("max-std");
-  if (!(options.joint_margin >= 0)) throw InputError("--joint-margin must be >= 0");
-  if (!(options.max_stddev_mm > 0)) throw InputError("--max-std must be > 0");
+// The flags and --set of `predict` / `compensate`, read through the declarations.
+UseOptions ReadUseOptions(const FlagSet& flags, const std::vector<ConfigOverride>& sets,
+                          bool compensate) {
+  std::vector<ConfigOverride> given = UseFlags(compensate).Overrides(flags);
+  for (const ConfigOverride& o : sets) given.push_back(o);
+  UseOptions options;
+  ReadOverrides(given, FieldsOf(&options),
+                compensate ? "idcal compensate" : "idcal predict");
   return options;
+}
+
+// The formats `export` writes.
+enum class ExportFormat { kUrYaml, kUrdf, kDhTable };
+const EnumNames<ExportFormat>& ExportFormatNames() {
+  static const EnumNames<ExportFormat> names = {{ExportFormat::kUrYaml, "ur-yaml"},
+                                                {ExportFormat::kUrdf, "urdf"},
+                                                {ExportFormat::kDhTable, "dh-table"}};
+  return names;
+}
+
+// The keys of `export`.
+struct ExportOptions {
+  std::string model;
+  ExportFormat format = ExportFormat::kUrdf;
+  bool geometric_only = false;
+
+  void DeclareFields(FieldVisitor* v) {
+    v->Visit(Field("model", "model bundle directory (idcal fit)").Path(), &model);
+    VisitEnum(v, Field("format", "the robot stack's format"), ExportFormatNames(), &format);
+    v->Visit(Field("geometric_only", "export the geometric part of a model with error terms (the "
+                                     "formats cannot carry the terms, which are then lost)"),
+             &geometric_only);
+  }
+};
+
+const DeclaredFlags& ExportFlags() {
+  static const DeclaredFlags flags = [] {
+    ExportOptions defaults;
+    return DeclaredFlags({KeyFlag("model", "model", "DIR").Required(),
+                          KeyFlag("format", "format").Required(),
+                          KeyFlag("geometric-only", "geometric_only").Switch("true")},
+                         FieldsOf(&defaults));
+  }();
+  return flags;
 }
 
 // A CSV cell: quoted when not empty (the reasons hold ';' and spaces, never '"').
@@ -68,15 +149,6 @@ NumericColumns ReadJointTable(const std::string& path, const CompensationModel& 
   }
   return joints;
 }
-
-PoseFrame FrameFlag(const FlagSet& flags) {
-  PoseFrame frame = PoseFrame::kBase;
-  if (!NameToEnum(PoseFrameNames(), flags.Get("frame"), &frame)) {
-    throw InputError("--frame: '" + flags.Get("frame") + "' (valid: base, instrument)");
-  }
-  return frame;
-}
-
 
 }  // namespace
 
@@ -122,23 +194,26 @@ int RunFit(const std::vector<std::string>& input, std::ostream& out) {
 
 int RunPredict(const std::vector<std::string>& args, std::ostream& out) {
   FlagSet flags("predict", "Predicted true tool position for each joint vector of a CSV.");
-  flags.Add({"model", "DIR", "model bundle (idcal fit)", "", true})
-      .Add({"joints", "FILE", "CSV with q1..qn [rad] (and optionally id)", "", true})
-      .Add({"frame", "base|instrument", "frame of the output positions (instrument: the registered "
-                                        "tracker frame of a bundle fitted on tracker data)", "base"})
+  UseFlags(false).AddTo(&flags);
+  flags.Add({"set", "KEY=VALUE", "set any other key (extrapolation.*)", ""})
       .Add({"out", "FILE", "output CSV", "", true})
       .Add({"force", "", "replace FILE", ""});
-  AddExtrapolationFlags(&flags);
-  flags.Parse(args);
+  std::vector<std::string> rest = args;
+  const ConfigArguments positional = TakeConfigArguments(&rest);
+  if (!positional.config_path.empty()) {
+    throw InputError("idcal predict: unexpected argument '" + positional.config_path + "'");
+  }
+  flags.Parse(rest);
   if (flags.HelpRequested()) {
     out << flags.Help();
     return kExitOk;
   }
-  const CompensationModel model = CompensationModel::Load(flags.Get("model"));
-  const ExtrapolationOptions extrapolation = ExtrapolationFlags(flags);
-  const PoseFrame frame = FrameFlag(flags);
+  const UseOptions options = ReadUseOptions(flags, positional.overrides, false);
+  const CompensationModel model = CompensationModel::Load(options.model);
+  const ExtrapolationOptions& extrapolation = options.extrapolation;
+  const PoseFrame frame = options.frame;
   model.BaseToFrame(Eigen::Vector3d::Zero(), frame);  // the frame exists
-  const NumericColumns joints = ReadJointTable(flags.Get("joints"), model);
+  const NumericColumns joints = ReadJointTable(options.joints, model);
   CheckOutputFile(flags.Get("out"), flags.GetSwitch("force"));
   std::ostringstream csv;
   csv << "id,calibrated_x,calibrated_y,calibrated_z,residual_x,residual_y,residual_z,"
@@ -172,36 +247,35 @@ int RunCompensate(const std::vector<std::string>& args, std::ostream& out) {
                 "to send to a controller that uses nominal kinematics. Joints stay within the robot's\n"
                 "limits. Rows that fail say why in `status` (unreachable, singular, not_converged)\n"
                 "and leave the joints and the nominal target empty.");
-  flags.Add({"model", "DIR", "model bundle (idcal fit)", "", true})
-      .Add({"targets", "FILE", "CSV with x, y, z [mm] (and optionally id)", "", true})
-      .Add({"seed-joints", "FILE", "CSV with q1..qn per target to start from (default: the "
-                                    "nearest training pose)", ""})
-      .Add({"tolerance", "MM", "position tolerance", "0.001"})
-      .Add({"frame", "base|instrument", "frame of the targets and of predicted_* (nominal_target "
-                                        "is always in the base frame)", "base"})
+  UseFlags(true).AddTo(&flags);
+  flags.Add({"set", "KEY=VALUE", "set any other key (compensate.*, extrapolation.*)", ""})
       .Add({"out", "FILE", "output CSV", "", true})
       .Add({"force", "", "replace FILE", ""});
-  AddExtrapolationFlags(&flags);
-  flags.Parse(args);
+  std::vector<std::string> rest = args;
+  const ConfigArguments positional = TakeConfigArguments(&rest);
+  if (!positional.config_path.empty()) {
+    throw InputError("idcal compensate: unexpected argument '" + positional.config_path + "'");
+  }
+  flags.Parse(rest);
   if (flags.HelpRequested()) {
     out << flags.Help();
     return kExitOk;
   }
-  const CompensationModel model = CompensationModel::Load(flags.Get("model"));
-  const ExtrapolationOptions extrapolation = ExtrapolationFlags(flags);
-  const NumericColumns targets = ReadNumericColumns(flags.Get("targets"), {"x", "y", "z"});
+  const UseOptions use = ReadUseOptions(flags, positional.overrides, true);
+  const CompensationModel model = CompensationModel::Load(use.model);
+  const ExtrapolationOptions& extrapolation = use.extrapolation;
+  const NumericColumns targets = ReadNumericColumns(use.targets, {"x", "y", "z"});
   NumericColumns seeds;
-  if (flags.Has("seed-joints")) {
-    seeds = ReadJointTable(flags.Get("seed-joints"), model);
+  const bool seeded = !use.seed_joints.empty();
+  if (seeded) {
+    seeds = ReadJointTable(use.seed_joints, model);
     if (seeds.values.rows() != targets.values.rows()) {
-      throw InputError(flags.Get("seed-joints"), 0, "", "one seed row per target needed");
+      throw InputError(use.seed_joints, 0, "", "one seed row per target needed");
     }
   }
-  const PoseFrame frame = FrameFlag(flags);
+  const PoseFrame frame = use.frame;
   model.BaseToFrame(Eigen::Vector3d::Zero(), frame);  // the frame exists
-  CompensateOptions options;
-  options.tolerance_mm = flags.GetDouble("tolerance");
-  if (!(options.tolerance_mm > 0)) throw InputError("--tolerance must be > 0");
+  const CompensateOptions& options = use.compensate;
   CheckOutputFile(flags.Get("out"), flags.GetSwitch("force"));
   std::ostringstream csv;
   csv << "id";
@@ -211,7 +285,7 @@ int RunCompensate(const std::vector<std::string>& args, std::ostream& out) {
   int failed = 0, flagged = 0;
   const auto start = std::chrono::steady_clock::now();
   for (Eigen::Index i = 0; i < targets.values.rows(); ++i) {
-    const Eigen::VectorXd seed = flags.Has("seed-joints")
+    const Eigen::VectorXd seed = seeded
                                      ? Eigen::VectorXd(seeds.values.row(i).transpose())
                                      : Eigen::VectorXd();
     const FrameCompensation row = CompensateInFrame(model, targets.values.row(i).transpose(), seed,
@@ -243,23 +317,22 @@ int RunCompensate(const std::vector<std::string>& args, std::ostream& out) {
 
 int RunExport(const std::vector<std::string>& args, std::ostream& out) {
   FlagSet flags("export", "The calibrated kinematics in a robot stack's format.");
-  flags.Add({"model", "DIR", "model bundle (idcal fit)", "", true})
-      .Add({"format", "NAME", "ur-yaml | urdf | dh-table", "", true})
-      .Add({"out", "FILE", "output file (default: standard output)", ""})
-      .Add({"force", "", "replace FILE", ""})
-      .Add({"geometric-only", "", "export the geometric part of a model with error terms (the "
-                                  "formats cannot carry the terms, which are then lost)", ""});
+  ExportFlags().AddTo(&flags);
+  flags.Add({"out", "FILE", "output file (default: standard output)", ""})
+      .Add({"force", "", "replace FILE", ""});
   flags.Parse(args);
   if (flags.HelpRequested()) {
     out << flags.Help();
     return kExitOk;
   }
-  const CompensationModel model = CompensationModel::Load(flags.Get("model"));
-  const std::string format = flags.Get("format");
+  ExportOptions options;
+  ReadOverrides(ExportFlags().Overrides(flags), FieldsOf(&options), "idcal export");
+  const CompensationModel model = CompensationModel::Load(options.model);
+  const std::string format = EnumToName(ExportFormatNames(), options.format);
   const KinematicModel& geometric = GeometricPart(model.kinematic_model());
   const Eigen::VectorXd params = model.parameters().head(geometric.NumParameters());
   const std::vector<const JointErrorTerm*> terms = ErrorTermsOf(model.kinematic_model());
-  if (!terms.empty() && !flags.GetSwitch("geometric-only")) {
+  if (!terms.empty() && !options.geometric_only) {
     std::vector<ErrorTermSpec> specs;
     for (const JointErrorTerm* t : terms) specs.push_back(t->Spec());
     throw InputError("export: the " + format + " format cannot carry the model's error terms (" +
@@ -268,14 +341,16 @@ int RunExport(const std::vector<std::string>& args, std::ostream& out) {
   }
   std::string text;
   try {
-    if (format == "urdf") {
-      text = ExportUrdf(ExtractJointChain(geometric, params), model.robot());
-    } else if (format == "ur-yaml") {
-      text = ExportUrYaml(ExtractJointChain(geometric, params));
-    } else if (format == "dh-table") {
-      text = ExportDhTable(geometric, params);
-    } else {
-      throw InputError("--format: unknown format '" + format + "' (valid: ur-yaml, urdf, dh-table)");
+    switch (options.format) {
+      case ExportFormat::kUrdf:
+        text = ExportUrdf(ExtractJointChain(geometric, params), model.robot());
+        break;
+      case ExportFormat::kUrYaml:
+        text = ExportUrYaml(ExtractJointChain(geometric, params));
+        break;
+      case ExportFormat::kDhTable:
+        text = ExportDhTable(geometric, params);
+        break;
     }
   } catch (const std::invalid_argument& e) {
     throw InputError(std::string("export: ") + e.what());

@@ -8,36 +8,14 @@
 #include "idcal/cli/commands.h"
 #include "idcal/cli/flags.h"
 #include "idcal/core/error.h"
-#include "idcal/core/random.h"
 #include "idcal/data/numeric_table.h"
 #include "idcal/experiment/config_loader.h"
+#include "idcal/pipeline/pipeline_config.h"
 #include "output_files.h"
 
 namespace idcal {
 namespace cli {
 namespace {
-
-
-// N joint vectors inside the robot's limits: uniform, or a Latin hypercube (each joint's range
-// cut into N strata, one sample per stratum, strata shuffled independently per joint).
-Eigen::MatrixXd Generate(const RobotGeometry& robot, int count, const std::string& sampling,
-                         uint64_t seed) {
-  const int n = robot.NumJoints();
-  Rng rng(seed);
-  Eigen::MatrixXd q(count, n);
-  for (int j = 0; j < n; ++j) {
-    const double lo = robot.lower[j], hi = robot.upper[j];
-    if (sampling == "uniform") {
-      for (int i = 0; i < count; ++i) q(i, j) = rng.Uniform(lo, hi);
-    } else {
-      const std::vector<int> strata = rng.Permutation(count);
-      for (int i = 0; i < count; ++i) {
-        q(i, j) = lo + (hi - lo) * (strata[i] + rng.Uniform(0.0, 1.0)) / count;
-      }
-    }
-  }
-  return q;
-}
 
 // Rows of q outside every box of the exclusion file (columns q1_min, q1_max, .., qn_max).
 std::vector<int> OutsideBoxes(const Eigen::MatrixXd& q, const std::string& path) {
@@ -62,6 +40,66 @@ std::vector<int> OutsideBoxes(const Eigen::MatrixXd& q, const std::string& path)
   return keep;
 }
 
+// The command's own keys (flags and --set KEY=VALUE address them).
+struct SelectPosesOptions {
+  std::string candidates;  // CSV of candidate joint vectors
+  std::string exclude;     // CSV of joint-space boxes
+  std::string keep;        // CSV of poses already measured
+  PoseGenerationOptions generate;
+  PoseSelectionOptions selection;
+  double noise = 0.05;  // [mm] per coordinate, for the predicted std-devs
+
+  void DeclareFields(FieldVisitor* v) {
+    v->Visit(Field("candidates", "CSV with q1..qn [rad] (and optionally id) to choose from")
+                 .Path(),
+             &candidates);
+    v->Section(Field("generate", "candidates generated inside the robot's joint limits"),
+               FieldsOf(&generate));
+    v->Visit(Field("exclude", "CSV of joint-space boxes (q1_min, q1_max, ..) no candidate may "
+                              "lie in")
+                 .Path(),
+             &exclude);
+    v->Visit(Field("keep", "CSV with q1..qn of poses already measured (sequential design)").Path(),
+             &keep);
+    v->Section(Field("selection", "the selection rule"), FieldsOf(&selection));
+    v->Visit(Field("noise", "measurement noise per coordinate [mm] for the predicted std-devs")
+                 .Above(0),
+             &noise);
+  }
+};
+
+// Every key the flags set: the command's own and an experiment's calibration section (the
+// model whose Jacobian is scored).
+void DeclareSelectPosesKeys(FieldVisitor* v, SelectPosesOptions* own, GeometryOptions* geometry) {
+  own->DeclareFields(v);
+  v->Section(PipelineConfig::CalibrationSection(),
+             [geometry](FieldVisitor* s) { geometry->DeclareFields(s, true); });
+}
+
+const DeclaredFlags& SelectPosesFlags() {
+  static const DeclaredFlags flags = [] {
+    SelectPosesOptions own;
+    GeometryOptions geometry;
+    return DeclaredFlags(
+        {
+            KeyFlag("candidates", "candidates", "FILE"),
+            KeyFlag("generate", "generate.count", "N"),
+            KeyFlag("sampling", "generate.sampling"),
+            KeyFlag("exclude", "exclude", "FILE"),
+            KeyFlag("count", "selection.count", "K").Required(),
+            KeyFlag("model", "calibration.model", "NAME"),
+            KeyFlag("robot", "calibration.robot", "NAME|FILE"),
+            KeyFlag("criterion", "selection.criterion"),
+            KeyFlag("keep", "keep", "FILE"),
+            KeyFlag("no-exchange", "selection.exchange").Switch("false"),
+            KeyFlag("seed", "generate.seed", "S"),
+            KeyFlag("noise", "noise", "MM"),
+        },
+        [&own, &geometry](FieldVisitor* v) { DeclareSelectPosesKeys(v, &own, &geometry); });
+  }();
+  return flags;
+}
+
 }  // namespace
 
 int RunSelectPoses(const std::vector<std::string>& args, std::ostream& out) {
@@ -72,20 +110,12 @@ int RunSelectPoses(const std::vector<std::string>& args, std::ostream& out) {
                 "parameters (d: log det, e: smallest eigenvalue, o1-o4: observability indices,\n"
                 "maximin: spread in joint space); greedy, then an exchange pass; deterministic for\n"
                 "a seed. Writes the chosen poses in order with the criterion after each, and\n"
-                "prints rank, condition number and the predicted parameter std-devs.");
-  flags.Add({"candidates", "FILE", "CSV with q1..qn [rad] (and optionally id)", ""})
-      .Add({"generate", "N", "generate N candidates inside the robot's joint limits", ""})
-      .Add({"sampling", "uniform|lhs", "how --generate samples", "lhs"})
-      .Add({"exclude", "FILE", "CSV of joint-space boxes (q1_min, q1_max, ..) no candidate may lie in", ""})
-      .Add({"count", "K", "poses to choose", "", true})
-      .Add({"model", "NAME", "kinematic error model (its terms with --set calibration.terms=...)", "mcpc"})
-      .Add({"robot", "NAME|FILE", "robot preset or file", "ur10"})
-      .Add({"criterion", "d|e|o1|o2|o3|o4|maximin", "what the chosen poses maximise", "d"})
-      .Add({"keep", "FILE", "CSV with q1..qn of poses already measured (sequential design)", ""})
-      .Add({"no-exchange", "", "greedy forward selection only", ""})
-      .Add({"seed", "S", "seed of --generate", "0"})
-      .Add({"noise", "MM", "measurement noise per coordinate for the predicted std-devs", "0.05"})
-      .Add({"set", "KEY=VALUE", "set a config key of the model, e.g. calibration.terms=[...]", ""})
+                "prints rank, condition number and the predicted parameter std-devs. Each flag\n"
+                "sets the key it names; --set KEY=VALUE sets any other (selection.shortlist,\n"
+                "calibration.terms, ...).");
+  SelectPosesFlags().AddTo(&flags);
+  flags.Add({"set", "KEY=VALUE", "set a key of the command (selection.*, generate.*) or of the "
+                                 "model (calibration.*), e.g. calibration.terms=[...]", ""})
       .Add({"out", "FILE", "output CSV of the chosen poses", "", true})
       .Add({"force", "", "replace FILE", ""});
   std::vector<std::string> input = args;
@@ -99,31 +129,20 @@ int RunSelectPoses(const std::vector<std::string>& args, std::ostream& out) {
     return kExitOk;
   }
   const auto t0 = std::chrono::steady_clock::now();
-  if (flags.Has("candidates") == flags.Has("generate")) {
+  // The flags and --set: calibration.* keys configure the model as in an experiment (robot files
+  // read, names checked); the others are the command's own.
+  std::vector<ConfigOverride> model_keys, own_keys;
+  std::vector<ConfigOverride> given = SelectPosesFlags().Overrides(flags);
+  for (const ConfigOverride& o : positional.overrides) given.push_back(o);
+  for (const ConfigOverride& o : given) {
+    (o.path.rfind("calibration.", 0) == 0 ? model_keys : own_keys).push_back(o);
+  }
+  SelectPosesOptions options;
+  ReadOverrides(own_keys, FieldsOf(&options), "idcal select-poses");
+  if (options.candidates.empty() == (options.generate.count == 0)) {
     throw InputError("select-poses: give exactly one of --candidates FILE and --generate N");
   }
-  PoseCriterion criterion = PoseCriterion::kD;
-  if (!NameToEnum(PoseCriterionNames(), flags.Get("criterion"), &criterion)) {
-    throw InputError("--criterion: '" + flags.Get("criterion") + "' (valid: " +
-                     JoinNames(NamesOf(PoseCriterionNames())) + ")");
-  }
-  const auto at_least_one = [&](const char* name) {
-    const int v = flags.GetInt(name);
-    if (v < 1) throw InputError(std::string("--") + name + ": must be at least 1, got " + std::to_string(v));
-    return v;
-  };
-  const double noise = flags.GetDouble("noise");
-  if (!(noise > 0)) throw InputError("--noise: must be a positive number of mm");
-  const std::string sampling = flags.Get("sampling");
-  if (sampling != "uniform" && sampling != "lhs") {
-    throw InputError("--sampling: '" + sampling + "' (valid: uniform, lhs)");
-  }
-
-  std::vector<ConfigOverride> overrides = {
-      {"calibration.model", ToFlowYamlText(ConfigNode::String(flags.Get("model"))), "--model"},
-      {"calibration.robot", ToFlowYamlText(ConfigNode::String(flags.Get("robot"))), "--robot"}};
-  for (const ConfigOverride& o : positional.overrides) overrides.push_back(o);
-  const ExperimentConfig config = ParseExperimentConfig("", "idcal select-poses", overrides);
+  const ExperimentConfig config = ParseExperimentConfig("", "idcal select-poses", model_keys);
   const GeometryOptions geometry = config.Pipeline(0, -1).calibration;
   if (geometry.IsNominal()) throw InputError("--model: 'none' has no parameters to identify");
   const RobotGeometry robot = geometry.Robot();
@@ -131,35 +150,30 @@ int RunSelectPoses(const std::vector<std::string>& args, std::ostream& out) {
   const int n = model->NumJoints();
 
   NumericColumns candidates;
-  if (flags.Has("candidates")) {
-    candidates = ReadNumericColumns(flags.Get("candidates"), JointColumns(n));
+  if (!options.candidates.empty()) {
+    candidates = ReadNumericColumns(options.candidates, JointColumns(n));
   } else {
-    const int count = at_least_one("generate");
-    if (count > 1000000) throw InputError("--generate: at most 1000000 candidates");
-    candidates.values = Generate(robot, count, sampling, flags.GetUnsigned("seed"));
-    for (long long i = 1; i <= count; ++i) candidates.ids.push_back(i);
+    candidates.values = GeneratePoses(robot, options.generate);
+    for (long long i = 1; i <= options.generate.count; ++i) candidates.ids.push_back(i);
   }
-  if (flags.Has("exclude")) {
-    const std::vector<int> rows = OutsideBoxes(candidates.values, flags.Get("exclude"));
+  if (!options.exclude.empty()) {
+    const std::vector<int> rows = OutsideBoxes(candidates.values, options.exclude);
     NumericColumns kept;
     kept.values = candidates.values(rows, Eigen::all);
     for (int r : rows) kept.ids.push_back(candidates.ids[r]);
     candidates = kept;
   }
   Eigen::MatrixXd keep;
-  if (flags.Has("keep")) keep = ReadNumericColumns(flags.Get("keep"), JointColumns(n)).values;
-  PoseSelectionOptions options;
-  options.criterion = criterion;
-  options.count = at_least_one("count");
-  options.exchange = !flags.GetSwitch("no-exchange");
-  if (options.count > candidates.values.rows()) {
-    throw InputError("--count: " + std::to_string(options.count) + " poses asked, only " +
+  if (!options.keep.empty()) keep = ReadNumericColumns(options.keep, JointColumns(n)).values;
+  const PoseSelectionOptions& selection = options.selection;
+  if (selection.count > candidates.values.rows()) {
+    throw InputError("--count: " + std::to_string(selection.count) + " poses asked, only " +
                      std::to_string(candidates.values.rows()) + " candidates" +
-                     (flags.Has("exclude") ? " outside the excluded boxes" : ""));
+                     (options.exclude.empty() ? "" : " outside the excluded boxes"));
   }
   CheckOutputFile(flags.Get("out"), flags.GetSwitch("force"));
   const PoseSelectionResult result =
-      SelectPoses(*model, model->NominalParameters(), candidates.values, keep, options);
+      SelectPoses(*model, model->NominalParameters(), candidates.values, keep, selection);
 
   std::ostringstream csv;
   csv << "order,id";
@@ -177,16 +191,17 @@ int RunSelectPoses(const std::vector<std::string>& args, std::ostream& out) {
   measured << keep, candidates.values(result.chosen, Eigen::all);
   IdentifiabilityReport report;
   const Eigen::VectorXd stddev =
-      PredictedParameterStddev(*model, model->NominalParameters(), measured, noise, &report);
+      PredictedParameterStddev(*model, model->NominalParameters(), measured, options.noise,
+                               &report);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   out << "chose " << result.chosen.size() << " of " << candidates.values.rows() << " candidates"
       << (keep.rows() > 0 ? " after " + std::to_string(keep.rows()) + " kept poses" : "") << " by "
-      << flags.Get("criterion") << " (" << result.exchanges << " exchanges) in " << FormatNumber(seconds)
+      << EnumToName(PoseCriterionNames(), selection.criterion) << " (" << result.exchanges << " exchanges) in " << FormatNumber(seconds)
       << " s; criterion " << FormatNumber(result.criterion.back()) << "\n"
       << "model " << model->Name() << ": rank " << report.rank << " of " << model->NumParameters()
       << ", condition number " << FormatNumber(report.condition_number) << "; predicted std-devs at "
-      << FormatNumber(noise) << " mm noise:\n";
+      << FormatNumber(options.noise) << " mm noise:\n";
   const std::vector<ParameterInfo>& info = model->Parameters();
   for (int k : report.free) {
     out << "  " << info[k].name << " " << FormatNumber(stddev(k)) << " " << ParameterUnitToString(info[k].unit)

@@ -17,6 +17,29 @@
 #include "idcal/data/numeric_table.h"
 
 namespace idcal {
+
+void ExtrapolationOptions::DeclareFields(FieldVisitor* v) {
+  v->Visit(Field("joint_margin", "flag joint vectors beyond the training poses' range of a joint "
+                                 "by more than this [rad]")
+               .Min(0),
+           &joint_margin);
+  v->Visit(Field("max_stddev_mm", "flag predictions whose residual std-dev (learners with a "
+                                  "variance) exceeds this [mm]")
+               .Above(0),
+           &max_stddev_mm);
+}
+
+void CompensateOptions::DeclareFields(FieldVisitor* v) {
+  v->Visit(Field("tolerance_mm", "position tolerance |p(q) - target| [mm]").Above(0),
+           &tolerance_mm);
+  v->Visit(Field("max_outer_iterations", "fixed-point rounds on the residual model")
+               .Range(1, 100000),
+           &max_outer_iterations);
+  v->Visit(Field("max_inner_iterations", "damped least-squares IK steps per round")
+               .Range(1, 100000),
+           &max_inner_iterations);
+  v->Visit(Field("damping", "damping of the least-squares IK [mm per rad]").Above(0), &damping);
+}
 namespace {
 
 constexpr int kCheckRows = 10;

@@ -25,6 +25,7 @@
 #ifndef IDCAL_CALIBRATION_POSE_SELECTION_H_
 #define IDCAL_CALIBRATION_POSE_SELECTION_H_
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -33,6 +34,7 @@
 #include "idcal/calibration/identifiability.h"
 #include "idcal/core/fields.h"
 #include "idcal/kinematics/kinematic_model.h"
+#include "idcal/kinematics/robot_geometry.h"
 
 namespace idcal {
 
@@ -47,7 +49,29 @@ struct PoseSelectionOptions {
   int max_passes = 10;
   int shortlist = 32;
   IdentifiabilityOptions identifiability;  // which parameters count (on the candidate pool)
+
+  // criterion, count, exchange, max_passes, shortlist (the identifiability options are the
+  // calibration's).
+  void DeclareFields(FieldVisitor* v);
 };
+
+// Candidate poses generated inside a robot's joint limits: uniform, or a Latin hypercube (each
+// joint's range cut into N strata, one sample per stratum, strata shuffled independently per
+// joint); deterministic for a seed.
+enum class PoseSampling { kUniform, kLatinHypercube };
+// "uniform", "lhs".
+const EnumNames<PoseSampling>& PoseSamplingNames();
+
+struct PoseGenerationOptions {
+  int count = 0;  // candidates to generate (0 = none)
+  PoseSampling sampling = PoseSampling::kLatinHypercube;
+  uint64_t seed = 0;
+
+  void DeclareFields(FieldVisitor* v);
+};
+
+// options.count joint vectors (rows) within [lower, upper] of each joint of `robot`.
+Eigen::MatrixXd GeneratePoses(const RobotGeometry& robot, const PoseGenerationOptions& options);
 
 struct PoseSelectionResult {
   std::vector<int> chosen;         // candidate indices, in the order added (exchanges in place)

@@ -1,11 +1,18 @@
 // A small declarative command-line parser: each flag is declared once with its help text and
-// default, and the help screen is generated from the declarations.
+// default, and the help screen is generated from the declarations. Flags that set a declared key
+// (KeyFlag, DeclaredFlags) take their help, bounds, default and the check of their value from the
+// key's declaration (core/fields.h), the same one a config file, `--set KEY=VALUE` and
+// `idcal config --describe` use.
 #ifndef IDCAL_CLI_FLAGS_H_
 #define IDCAL_CLI_FLAGS_H_
 
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
+
+#include "idcal/core/fields.h"
+#include "idcal/experiment/experiment_config.h"
 
 namespace idcal {
 namespace cli {
@@ -51,6 +58,63 @@ class FlagSet {
   std::map<std::string, std::string> values_;
   bool help_ = false;
 };
+
+// A flag that sets a declared key.
+struct KeyFlag {
+  KeyFlag(std::string flag_name, std::string key_path, std::string placeholder_text = "")
+      : flag(std::move(flag_name)), key(std::move(key_path)),
+        placeholder(std::move(placeholder_text)) {}
+  KeyFlag& Required() {
+    required = true;
+    return *this;
+  }
+  KeyFlag& List() {
+    list = true;
+    return *this;
+  }
+  KeyFlag& Switch(std::string value) {
+    switch_value = std::move(value);
+    return *this;
+  }
+
+  std::string flag;         // without the leading "--"
+  std::string key;          // the dotted key it sets
+  std::string placeholder;  // e.g. "FILE"; empty = derived from the key's kind and choices
+  bool required = false;
+  bool list = false;         // comma-separated on the command line, a YAML list for the key
+  std::string switch_value;  // not empty: a switch (no value) that sets the key to this YAML value
+};
+
+// The key flags of a command over the declarations of the keys they set.
+class DeclaredFlags {
+ public:
+  // `declare`: the declarations of the keys (run on a default-constructed struct, so the defaults
+  // shown are the member initialisers). Throws std::logic_error on a flag whose key is not
+  // declared.
+  DeclaredFlags(std::vector<KeyFlag> flags, const DeclareFn& declare);
+
+  // Adds every flag to `set`: help "description (key K): allowed values", default the declared
+  // one (none for required flags, switches, null and empty lists).
+  void AddTo(FlagSet* set) const;
+  // The flags given, as overrides {key, YAML value, "--flag"}, in declaration order: names and
+  // paths as strings whatever they look like, numbers as written, lists from comma-separated
+  // items.
+  std::vector<ConfigOverride> Overrides(const FlagSet& set) const;
+  // Whether `key` is declared (or lies below a declared section or free map).
+  bool Declares(const std::string& key) const;
+
+ private:
+  const DescribedField& FieldOf(const KeyFlag& flag) const;
+
+  std::vector<KeyFlag> flags_;
+  std::vector<DescribedField> fields_;
+};
+
+// Reads `overrides` into the struct `declare` declares, as a config file is read (one tree of
+// them, ReadTree): types, bounds, choices and section checks; an unknown key, a YAML error or a
+// bad value is an InputError naming the flag ("--count") or "--set KEY", in `source`.
+void ReadOverrides(const std::vector<ConfigOverride>& overrides, const DeclareFn& declare,
+                   const std::string& source);
 
 }  // namespace cli
 }  // namespace idcal

@@ -29,6 +29,7 @@
 
 #include <Eigen/Core>
 
+#include "idcal/core/fields.h"
 #include "idcal/data/dataset.h"
 #include "idcal/pipeline/fitted_pipeline.h"
 
@@ -50,6 +51,8 @@ struct CompensationPrediction {
 struct ExtrapolationOptions {
   double joint_margin = 0.05;  // [rad] beyond each joint's range over the training poses
   double max_stddev_mm = 0.5;  // learners with a predictive variance: largest per-axis std-dev
+
+  void DeclareFields(FieldVisitor* v);
 };
 
 struct CompensateOptions {
@@ -57,6 +60,8 @@ struct CompensateOptions {
   int max_outer_iterations = 50;   // fixed-point rounds on the residual model
   int max_inner_iterations = 100;  // damped least-squares IK steps per round
   double damping = 1e-3;           // DLS damping (mm per rad)
+
+  void DeclareFields(FieldVisitor* v);
 };
 
 // Only an "ok" result is a command to send: its q lies within the robot's joint limits and reaches
