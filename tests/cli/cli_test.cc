@@ -1,8 +1,10 @@
 // End-to-end tests of the idcal command line, in-process through cli::Main and through the built
 // binary (exit status).
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -10,6 +12,8 @@
 #include <gtest/gtest.h>
 
 #include "idcal/cli/commands.h"
+#include "idcal/core/fields.h"
+#include "idcal/experiment/experiment_config.h"
 #include "test_support.h"
 
 namespace idcal {
@@ -129,17 +133,189 @@ TEST_F(CliTest, BadFlagsAreUsageErrors) {
   EXPECT_FALSE(fs::exists(out));
 }
 
-TEST_F(CliTest, HelpDescribesEveryFlag) {
-  EXPECT_EQ(Run({"--help"}), 0);
-  EXPECT_NE(out_.str().find("calibrate"), std::string::npos);
-  EXPECT_NE(out_.str().find("run"), std::string::npos);
-  EXPECT_EQ(Run({"calibrate", "--help"}), 0);
-  for (const char* flag : {"--train", "--test", "--model", "--robot", "--loss", "--solver",
-                           "--max-iterations", "--fix", "--set", "--out", "--force"}) {
-    EXPECT_NE(out_.str().find(flag), std::string::npos) << flag;
+// The subcommands src/cli/main_dispatch.cc dispatches ("compare" only redirects to `run`, so it
+// is not listed).
+const std::vector<std::string>& DispatchedCommands() {
+  static const std::vector<std::string> commands = {"calibrate", "run",         "config", "fit",
+                                                    "predict",   "compensate",  "export", "import",
+                                                    "robot",     "select-poses"};
+  return commands;
+}
+
+// The flags of `idcal calibrate` that set a config key, as src/cli/calibrate_command.cc declares
+// them (CalibrateKeyFlags): flag, key, placeholder, required, list-valued.
+struct KeyFlagSpec {
+  std::string flag, key, placeholder;
+  bool required, list;
+};
+const std::vector<KeyFlagSpec>& CalibrateKeyFlagSpecs() {
+  static const std::vector<KeyFlagSpec> flags = {
+      {"train", "data.train", "FILE", true, false},
+      {"test", "data.test", "FILE", false, false},
+      {"dialect", "data.dialect", "FILE", false, false},
+      {"frame", "data.frame", "base|instrument", false, false},
+      {"model", "calibration.model", "NAME", true, false},
+      {"robot", "calibration.robot", "NAME|FILE", false, false},
+      {"base-link", "calibration.base_link", "LINK", false, false},
+      {"tip-link", "calibration.tip_link", "LINK", false, false},
+      {"tool-point", "calibration.tool_point", "X,Y,Z", false, true},
+      {"orientation", "calibration.orientation", "true|false", false, false},
+      {"weighting", "calibration.weighting", "none|std", false, false},
+      {"loss", "calibration.loss", "KIND[:SCALE]", false, false},
+      {"solver", "calibration.solver", "NAME", false, false},
+      {"max-iterations", "calibration.max_iterations", "N", false, false},
+      {"fix", "calibration.fix", "NAMES", false, true},
+      {"reject-outliers", "calibration.reject_outliers", "K", false, false},
+      {"pose-check", "calibration.pose_check", "error|warning", false, false},
+  };
+  return flags;
+}
+
+// One entry of a FlagSet help (src/cli/flags.cc): "  --name PLACEHOLDER" padded to column 28,
+// then the help; a left part of 28 characters or more puts the help on the next line, indented
+// by 28.
+struct HelpEntry {
+  std::string name, placeholder, help;
+  bool aligned = true;  // the help starts at column 28
+};
+
+std::vector<HelpEntry> ParseFlagHelp(const std::string& text) {
+  std::vector<std::string> lines;
+  std::stringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  std::vector<HelpEntry> out;
+  size_t i = 0;
+  while (i < lines.size() && lines[i] != "flags:") ++i;
+  for (++i; i < lines.size(); ++i) {
+    const std::string& line = lines[i];
+    if (line.rfind("  --", 0) != 0) {
+      ADD_FAILURE() << "not a flag line: '" << line << "'";
+      continue;
+    }
+    HelpEntry entry;
+    const size_t gap = line.find("  ", 4);
+    const std::string left = line.substr(4, gap == std::string::npos ? std::string::npos : gap - 4);
+    const size_t space = left.find(' ');
+    entry.name = left.substr(0, space);
+    entry.placeholder = space == std::string::npos ? "" : left.substr(space + 1);
+    if (gap == std::string::npos) {
+      // Wrapped: the help is the next line, indented by 28.
+      if (i + 1 < lines.size()) {
+        const std::string& next = lines[++i];
+        entry.aligned = next.size() > 28 && next.find_first_not_of(' ') == 28;
+        entry.help = next.substr(std::min<size_t>(28, next.size()));
+      }
+    } else {
+      const size_t start = line.find_first_not_of(' ', gap);
+      entry.aligned = start == 28;
+      entry.help = start == std::string::npos ? "" : line.substr(start);
+    }
+    out.push_back(entry);
   }
+  return out;
+}
+
+TEST_F(CliTest, HelpListsEveryCommand) {
+  ASSERT_EQ(Run({"--help"}), 0);
+  const std::string help = out_.str();
+  // The "commands:" block: "  name   description" per line up to the blank line.
+  std::vector<std::string> listed;
+  std::stringstream in(help);
+  std::string line;
+  while (std::getline(in, line) && line != "commands:") {
+  }
+  while (std::getline(in, line) && !line.empty()) {
+    ASSERT_EQ(line.rfind("  ", 0), 0u) << line;
+    const size_t end = line.find(' ', 2);
+    ASSERT_NE(end, std::string::npos) << "no description: " << line;
+    const size_t description = line.find_first_not_of(' ', end);
+    EXPECT_NE(description, std::string::npos) << "no description: " << line;
+    listed.push_back(line.substr(2, end - 2));
+  }
+  EXPECT_EQ(listed, DispatchedCommands()) << help;
+  // Every listed command is dispatched (its own --help, exit 0), none is unknown.
+  for (const std::string& command : listed) {
+    EXPECT_EQ(Run({command, "--help"}), 0) << command << ": " << err_.str();
+    EXPECT_EQ(err_.str().find("unknown command"), std::string::npos) << command;
+    EXPECT_FALSE(out_.str().empty()) << command;
+  }
+  EXPECT_EQ(Run({"help"}), 0);
+  EXPECT_EQ(out_.str(), help);
   EXPECT_EQ(Run({"--version"}), 0);
-  EXPECT_NE(out_.str().find("idcal "), std::string::npos);
+  EXPECT_EQ(out_.str().rfind("idcal ", 0), 0u) << out_.str();
+}
+
+TEST_F(CliTest, HelpDescribesEveryFlag) {
+  ASSERT_EQ(Run({"calibrate", "--help"}), 0);
+  const std::string help = out_.str();
+  EXPECT_EQ(help.rfind("usage: idcal calibrate --train FILE --model NAME --out DIR [flags]\n", 0),
+            0u)
+      << help;
+  const std::vector<HelpEntry> entries = ParseFlagHelp(help);
+  // Every flag in declaration order: the key flags, then --set, --out, --force, --help.
+  std::vector<std::string> expected_names;
+  for (const KeyFlagSpec& f : CalibrateKeyFlagSpecs()) expected_names.push_back(f.flag);
+  for (const char* name : {"set", "out", "force", "help"}) expected_names.push_back(name);
+  std::vector<std::string> names;
+  for (const HelpEntry& e : entries) names.push_back(e.name);
+  ASSERT_EQ(names, expected_names) << help;
+  for (const HelpEntry& e : entries) EXPECT_TRUE(e.aligned) << "--" << e.name << " help column";
+  // The declarations of the keys: each key flag shows its key's description, key and default.
+  ExperimentConfig defaults;
+  const std::vector<DescribedField> fields = DescribeFields(FieldsOf(&defaults));
+  const auto default_of = [](const std::string& help_text) -> std::string {
+    const std::string tag = " [default: ";
+    const size_t at = help_text.rfind(tag);
+    if (at == std::string::npos || help_text.back() != ']') return "";
+    return help_text.substr(at + tag.size(), help_text.size() - at - tag.size() - 1);
+  };
+  for (size_t i = 0; i < CalibrateKeyFlagSpecs().size(); ++i) {
+    const KeyFlagSpec& flag = CalibrateKeyFlagSpecs()[i];
+    const HelpEntry& e = entries[i];
+    SCOPED_TRACE("--" + flag.flag + ": " + e.help);
+    const DescribedField* field = nullptr;
+    for (const DescribedField& f : fields) {
+      if (f.path == flag.key) field = &f;
+    }
+    ASSERT_NE(field, nullptr) << flag.key << " is not a config key";
+    EXPECT_EQ(e.placeholder, flag.placeholder);
+    EXPECT_EQ(e.help.rfind(field->spec.description + " (key " + flag.key + ")", 0), 0u);
+    const std::string allowed = AllowedText(field->spec);
+    if (!allowed.empty()) {
+      EXPECT_NE(e.help.find("(key " + flag.key + "): " + allowed), std::string::npos) << allowed;
+    }
+    const bool required = e.help.find(" (required)") != std::string::npos;
+    EXPECT_EQ(required, flag.required);
+    // No default shown for a required flag, a null key or an empty list (flags.cc, FlagFor).
+    std::string expected_default = field->default_text;
+    if (flag.required || expected_default == "null" || (flag.list && expected_default == "[]")) {
+      expected_default = "";
+    }
+    EXPECT_EQ(default_of(e.help), expected_default);
+  }
+  // Defaults worth pinning down on their own (README, configs/README.md).
+  std::map<std::string, std::string> shown;
+  for (const HelpEntry& e : entries) shown[e.name] = default_of(e.help);
+  EXPECT_EQ(shown["frame"], "base");
+  EXPECT_EQ(shown["robot"], "ur10");
+  EXPECT_EQ(shown["loss"], "none");
+  EXPECT_EQ(shown["solver"], "dense_qr");
+  EXPECT_EQ(shown["max-iterations"], "200");
+  EXPECT_EQ(shown["pose-check"], "error");
+  EXPECT_EQ(shown["train"], "");
+  EXPECT_EQ(shown["fix"], "");
+  // The flags that are not keys.
+  const auto find = [&](const std::string& name) -> const HelpEntry& {
+    for (const HelpEntry& e : entries) {
+      if (e.name == name) return e;
+    }
+    return entries.front();
+  };
+  EXPECT_EQ(find("set").placeholder, "KEY=VALUE");
+  EXPECT_EQ(find("out").placeholder, "DIR");
+  EXPECT_NE(find("out").help.find("(required)"), std::string::npos);
+  EXPECT_EQ(find("force").placeholder, "");
+  EXPECT_EQ(find("help").help, "show this help");
 }
 
 TEST_F(CliTest, CompareIsACalibrationOnlyConfig) {

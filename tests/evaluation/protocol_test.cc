@@ -1,13 +1,20 @@
 #include "idcal/evaluation/protocol.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
+#include "idcal/core/config_node.h"
 #include "idcal/core/error.h"
 #include "idcal/data/csv_reader.h"
+#include "idcal/data/split.h"
 #include "idcal/kinematics/model_factory.h"
 #include "idcal/kinematics/synthetic_robot.h"
+#include "idcal/pipeline/learner_stage.h"
 
 namespace idcal {
 namespace {
@@ -34,6 +41,83 @@ ValueLists Grid(const std::vector<std::pair<std::string, std::vector<ParamValue>
     grid.emplace_back(axis.first, values);
   }
   return grid;
+}
+
+// The inner-CV mean squared error per residual axis of `config` on `train`, recomputed here from
+// the stages (what TunePipeline's objective must be): the folds KFoldSplits(n, folds, shuffled,
+// seed); per fold the geometric stage fitted on the fold's training rows, the learner on their
+// features and residuals, the MSE of its prediction of the held-out rows' residuals; the mean over
+// the folds.
+Eigen::VectorXd ReferenceInnerCvMse(const PipelineConfig& config, const PoseDataset& train,
+                                    int folds, uint64_t seed) {
+  const std::vector<TrainTestSplit> splits = KFoldSplits(train.NumPoses(), folds, true, seed);
+  Eigen::VectorXd sum = Eigen::VectorXd::Zero(3);
+  for (const TrainTestSplit& split : splits) {
+    const PoseDataset fit = train.Subset(split.train), held_out = train.Subset(split.test);
+    const GeometricFit geometry = GeometricFit::Fit(config.Geometry(), fit);
+    const LearnerStage learner =
+        LearnerStage::Fit(config, LearnerStage::Features(config, fit), geometry.Residuals(fit));
+    const Eigen::MatrixXd error =
+        geometry.Residuals(held_out) - learner.Predict(LearnerStage::Features(config, held_out));
+    sum += error.array().square().colwise().mean().matrix().transpose();
+  }
+  return sum / static_cast<double>(splits.size());
+}
+
+void ExpectRelativelyNear(double actual, double expected, double tolerance,
+                          const std::string& what) {
+  EXPECT_LE(std::abs(actual - expected), tolerance * std::abs(expected))
+      << what << ": " << actual << " against " << expected << " recomputed";
+}
+
+// The index of the least of `scores` among the successful evaluations (-1: none).
+int ArgMin(const std::vector<double>& scores, const std::vector<TuningEvaluation>& evaluations) {
+  int best = -1;
+  for (size_t i = 0; i < scores.size(); ++i) {
+    if (evaluations[i].ok && (best < 0 || scores[i] < scores[best])) best = static_cast<int>(i);
+  }
+  return best;
+}
+
+std::string Text(const ParamMap& params) {
+  std::string out;
+  for (const auto& item : params.values()) {
+    out += (out.empty() ? "" : ", ") + item.first + "=" + ParamValueToString(item.second);
+  }
+  return "{" + out + "}";
+}
+
+// The whole effective configuration, for comparing two of them.
+std::string Text(const PipelineConfig& config) { return ToJsonText(config.ToTree()); }
+
+// The tuned configuration is the base with the best evaluation's setting applied, and
+// that evaluation is the one of least score: best_index, best_params and best_score agree.
+void ExpectTheBestPointIsApplied(const TunedPipeline& tuned, const PipelineConfig& base,
+                                 const std::vector<double>& scores) {
+  const std::vector<TuningEvaluation>& evaluations = tuned.summary.evaluations;
+  const int best = ArgMin(scores, evaluations);
+  ASSERT_GE(best, 0);
+  double worst = scores[best];
+  for (size_t i = 0; i < scores.size(); ++i) {
+    if (evaluations[i].ok) worst = std::max(worst, scores[i]);
+  }
+  // Distinct scores: applying any other point than the best would be seen.
+  EXPECT_GT(worst, scores[best] * (1 + 1e-6)) << "the search space does not discriminate";
+  ASSERT_GE(tuned.summary.best_index, 0);
+  ASSERT_LT(tuned.summary.best_index, static_cast<int>(evaluations.size()));
+  const TuningEvaluation& chosen = evaluations[tuned.summary.best_index];
+  EXPECT_TRUE(chosen.ok);
+  EXPECT_EQ(scores[tuned.summary.best_index], scores[best])
+      << "chose " << Text(chosen.params) << ", the least score is "
+      << Text(evaluations[best].params);
+  EXPECT_EQ(tuned.summary.best_score, evaluations[best].score);
+  EXPECT_TRUE(tuned.summary.best_params == chosen.params)
+      << "best_params " << Text(tuned.summary.best_params) << ", best_index's "
+      << Text(chosen.params);
+  EXPECT_TRUE(Text(tuned.config) == Text(base.With(evaluations[best].params)))
+      << "the tuned configuration is not the base with " << Text(evaluations[best].params)
+      << " (score " << scores[best] << ", the least) applied; tuned config:\n"
+      << Text(tuned.config);
 }
 
 TEST(Protocol, TestMeasurementsNeverReachTheFit) {
@@ -153,18 +237,72 @@ TEST(Tuning, GridPicksOnInnerFoldsJointlyAndPerAxis) {
   tuning.method = TuningMethod::kGrid;
   tuning.inner_folds = 3;
   tuning.grid = Grid({{"learner.max_depth", {1LL, 3LL}}, {"learner.learning_rate", {0.05, 0.2}}});
+  const std::vector<ParamMap> points = tuning.Grid().Points();
+  ASSERT_EQ(points.size(), 4u);
   const TunedPipeline joint = TunePipeline(FastConfig(), tuning, train, 1);
   ASSERT_TRUE(joint.summary.HasBest());
-  EXPECT_EQ(joint.summary.evaluations.size(), 4u);
-  EXPECT_TRUE(joint.config.learner.params.Has("max_depth"));
+  ASSERT_EQ(joint.summary.evaluations.size(), 4u);
+  // Every grid point scored once, by its inner-CV MSE averaged over the axes.
+  std::vector<double> scores;
+  for (const TuningEvaluation& e : joint.summary.evaluations) {
+    ASSERT_TRUE(e.ok) << e.error;
+    EXPECT_EQ(std::count(points.begin(), points.end(), e.params), 1) << Text(e.params);
+    scores.push_back(ReferenceInnerCvMse(FastConfig().With(e.params), train, 3, 1).mean());
+    ExpectRelativelyNear(e.score, scores.back(), 1e-9, "score of " + Text(e.params));
+  }
+  ExpectTheBestPointIsApplied(joint, FastConfig(), scores);
+  const ParamMap& best =
+      joint.summary.evaluations[ArgMin(scores, joint.summary.evaluations)].params;
+  for (const char* key : {"max_depth", "learning_rate"}) {
+    ASSERT_TRUE(joint.config.learner.params.Has(key)) << key;
+    EXPECT_TRUE(*joint.config.learner.params.Find(key) == *best.Find(std::string("learner.") + key))
+        << key << " = " << ParamValueToString(*joint.config.learner.params.Find(key))
+        << ", the best point has " << Text(best);
+  }
+  EXPECT_TRUE(*joint.config.learner.params.Find("n_estimators") == ParamValue(20LL));  // kept
   // Deterministic for a seed.
   const TunedPipeline again = TunePipeline(FastConfig(), tuning, train, 1);
   EXPECT_EQ(again.summary.best_score, joint.summary.best_score);
+
+  // Per axis: one CV run per point, each axis takes the point of least inner-CV MSE on that axis.
   tuning.per_axis = true;
   const TunedPipeline per_axis = TunePipeline(FastConfig(), tuning, train, 1);
+  ASSERT_EQ(per_axis.summary.evaluations.size(), 4u);
   ASSERT_EQ(per_axis.axis_best.size(), 3u);
   ASSERT_EQ(per_axis.config.axis_params.size(), 3u);
-  EXPECT_TRUE(per_axis.config.axis_params[0].Has("learning_rate"));
+  std::vector<Eigen::VectorXd> axis_mse;
+  std::vector<double> mean_mse;
+  for (const TuningEvaluation& e : per_axis.summary.evaluations) {
+    ASSERT_TRUE(e.ok) << e.error;
+    axis_mse.push_back(ReferenceInnerCvMse(FastConfig().With(e.params), train, 3, 1));
+    mean_mse.push_back(axis_mse.back().mean());
+    ExpectRelativelyNear(e.score, mean_mse.back(), 1e-9,
+                         "per-axis run, score of " + Text(e.params));
+  }
+  // The joint log of the same grid: its best is the joint best.
+  EXPECT_TRUE(per_axis.summary.best_params == joint.summary.best_params)
+      << Text(per_axis.summary.best_params) << " against " << Text(joint.summary.best_params);
+  EXPECT_EQ(per_axis.summary.best_score, mean_mse[ArgMin(mean_mse, per_axis.summary.evaluations)]);
+  for (int k = 0; k < 3; ++k) {
+    std::vector<double> on_axis;
+    for (const Eigen::VectorXd& mse : axis_mse) on_axis.push_back(mse(k));
+    const int best_k = ArgMin(on_axis, per_axis.summary.evaluations);
+    ASSERT_GE(best_k, 0);
+    EXPECT_GT(*std::max_element(on_axis.begin(), on_axis.end()), on_axis[best_k] * (1 + 1e-6))
+        << "axis " << k << " does not discriminate";
+    const ParamMap& expected = per_axis.summary.evaluations[best_k].params;
+    EXPECT_TRUE(per_axis.axis_best[k] == expected)
+        << "axis " << k << " chose " << Text(per_axis.axis_best[k]) << ", least MSE "
+        << on_axis[best_k] << " at " << Text(expected);
+    // The axis's learner: the base parameters with the chosen point's (prefix stripped).
+    ParamMap merged = FastConfig().learner.params;
+    for (const auto& item : expected.values()) {
+      merged.Set(item.first.substr(std::string("learner.").size()), item.second);
+    }
+    EXPECT_TRUE(per_axis.config.axis_params[k] == merged)
+        << "axis " << k << ": " << Text(per_axis.config.axis_params[k]) << " against "
+        << Text(merged);
+  }
   // The per-axis configuration trains and predicts.
   const FittedPipeline fitted = FittedPipeline::Fit(per_axis.config, train);
   EXPECT_TRUE(fitted.Predict(data.Subset({0, 1})).compensated.allFinite());
@@ -185,14 +323,44 @@ TEST(Tuning, NloptSearchesDiffusionAndLearnerJointly) {
   const TunedPipeline tuned = TunePipeline(FastConfig(), tuning, train, 2);
   ASSERT_TRUE(tuned.summary.HasBest());
   EXPECT_LE(tuned.summary.evaluations.size(), 12u);
-  EXPECT_TRUE(tuned.config.learner.params.Has("learning_rate"));
+  // Each evaluation's score is the inner-CV MSE of its setting; the least one is applied.
+  std::vector<double> scores;
+  int ok = 0;
+  for (const TuningEvaluation& e : tuned.summary.evaluations) {
+    scores.push_back(e.ok ? ReferenceInnerCvMse(FastConfig().With(e.params), train, 3, 2).mean()
+                          : std::numeric_limits<double>::infinity());
+    if (!e.ok) continue;
+    ++ok;
+    ExpectRelativelyNear(e.score, scores.back(), 1e-9, "score of " + Text(e.params));
+  }
+  ASSERT_GE(ok, 2);
+  ExpectTheBestPointIsApplied(tuned, FastConfig(), scores);
+  const ParamMap& best =
+      tuned.summary.evaluations[ArgMin(scores, tuned.summary.evaluations)].params;
+  ASSERT_TRUE(tuned.config.learner.params.Has("learning_rate"));
+  EXPECT_EQ(std::get<double>(*tuned.config.learner.params.Find("learning_rate")),
+            std::get<double>(*best.Find("learner.learning_rate")));
+  EXPECT_EQ(tuned.config.diffusion.options.samples,
+            std::get<long long>(*best.Find("diffusion.samples")));
+  EXPECT_EQ(tuned.config.diffusion.options.membership,
+            std::get<std::string>(*best.Find("diffusion.membership")));
   // A geometry key in the space re-calibrates the inner folds for each point.
   tuning.space = {{"calibration.loss", SearchDimension::Kind::kChoice, 0, 0, false,
                    {"none", "huber:1"}}};
   tuning.nlopt.max_evaluations = 4;
   const TunedPipeline loss = TunePipeline(FastConfig(), tuning, train, 2);
   ASSERT_TRUE(loss.summary.HasBest());
-  for (const TuningEvaluation& e : loss.summary.evaluations) EXPECT_TRUE(e.ok) << e.error;
+  std::vector<double> loss_scores;
+  for (const TuningEvaluation& e : loss.summary.evaluations) {
+    ASSERT_TRUE(e.ok) << e.error;
+    loss_scores.push_back(ReferenceInnerCvMse(FastConfig().With(e.params), train, 3, 2).mean());
+    ExpectRelativelyNear(e.score, loss_scores.back(), 1e-9, "score of " + Text(e.params));
+  }
+  ExpectTheBestPointIsApplied(loss, FastConfig(), loss_scores);
+  const ParamMap& best_loss =
+      loss.summary.evaluations[ArgMin(loss_scores, loss.summary.evaluations)].params;
+  EXPECT_EQ(loss.config.calibration.calibrator.loss.kind,
+            FastConfig().With(best_loss).calibration.calibrator.loss.kind);
 }
 
 TEST(Protocol, TunedProtocolRecordsTheChoicePerSplit) {

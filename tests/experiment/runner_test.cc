@@ -4,15 +4,27 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
 #include "idcal/cli/commands.h"
+#include "idcal/core/config_node.h"
 #include "idcal/core/error.h"
+#include "idcal/core/error_stats.h"
+#include "idcal/core/json_reader.h"
+#include "idcal/data/csv_reader.h"
+#include "idcal/data/split.h"
+#include "idcal/pipeline/fitted_pipeline.h"
+#include "idcal/regression/metrics.h"
 
 namespace idcal {
 namespace {
@@ -172,6 +184,286 @@ TEST_F(RunnerTest, TransferStudyReregistersOnKPoses) {
   EXPECT_NE(metrics.find("\"kind\": \"transfer\""), std::string::npos);
 }
 
+// Reading back what a run wrote.
+
+// A CSV file of idcal's own (no quoted commas): the header and the rows, cells by column name.
+struct CsvTable {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+
+  int Column(const std::string& name) const {
+    const auto it = std::find(header.begin(), header.end(), name);
+    if (it == header.end()) {
+      ADD_FAILURE() << "no column " << name;
+      return 0;
+    }
+    return static_cast<int>(it - header.begin());
+  }
+  const std::string& Cell(size_t row, const std::string& name) const {
+    return rows[row][Column(name)];
+  }
+  double Number(size_t row, const std::string& name) const { return std::stod(Cell(row, name)); }
+};
+
+std::vector<std::string> SplitCells(const std::string& line) {
+  std::vector<std::string> cells;
+  size_t start = 0;
+  for (size_t comma = line.find(','); comma != std::string::npos; comma = line.find(',', start)) {
+    cells.push_back(line.substr(start, comma - start));
+    start = comma + 1;
+  }
+  cells.push_back(line.substr(start));
+  return cells;
+}
+
+CsvTable ReadCsv(const fs::path& path) {
+  CsvTable table;
+  std::ifstream in(path);
+  std::string line;
+  if (!std::getline(in, line)) {
+    ADD_FAILURE() << "empty or missing " << path;
+    return table;
+  }
+  table.header = SplitCells(line);
+  while (std::getline(in, line)) {
+    table.rows.push_back(SplitCells(line));
+    EXPECT_EQ(table.rows.back().size(), table.header.size()) << path << ": " << line;
+  }
+  return table;
+}
+
+// A number of metrics.json (a scalar node of the parsed file).
+double JsonNumber(const ConfigNode& node, const std::string& path) {
+  const ConfigNode* at = &node;
+  for (const std::string& key : SplitKeyPath(path)) {
+    at = at->Find(key);
+    if (at == nullptr) {
+      ADD_FAILURE() << "metrics.json: no " << path;
+      return NAN;
+    }
+  }
+  double value = NAN;
+  EXPECT_TRUE(ParseNumberText(at->text(), &value)) << path << " = " << at->text();
+  return value;
+}
+
+// |actual - expected| <= tolerance * |expected| + floor (`floor` for values that may be near 0).
+void ExpectRelative(double actual, double expected, const std::string& what,
+                    double tolerance = 1e-9, double floor = 1e-12) {
+  EXPECT_LE(std::abs(actual - expected), tolerance * std::abs(expected) + floor)
+      << what << ": written " << actual << ", expected " << expected;
+}
+
+double Mean(const std::vector<double>& v) {
+  double sum = 0;
+  for (double x : v) sum += x;
+  return sum / static_cast<double>(v.size());
+}
+
+// Sample standard deviation (n - 1), 0 for one value.
+double SampleStd(const std::vector<double>& v) {
+  if (v.size() < 2) return 0.0;
+  const double mean = Mean(v);
+  double sum = 0;
+  for (double x : v) sum += (x - mean) * (x - mean);
+  return std::sqrt(sum / static_cast<double>(v.size() - 1));
+}
+
+// "0.491 ± 0.096" as the Markdown tables show a mean and std with 3 decimals ("-0.000" is "0.000").
+std::string MeanStdText(double mean, double std_dev) {
+  const auto fixed = [](double value) {
+    char buffer[64];
+    std::snprintf(buffer, sizeof(buffer), "%.3f", value);
+    std::string text = buffer;
+    if (text == "-0.000") text = "0.000";
+    return text;
+  };
+  return fixed(mean) + " \u00b1 " + fixed(std_dev);
+}
+
+// The body of a Markdown table of tables/*.md: one map column label -> cell per row (bold marks
+// and escapes removed).
+std::vector<std::map<std::string, std::string>> ReadMarkdownTable(const fs::path& path) {
+  std::ifstream in(path);
+  std::vector<std::vector<std::string>> lines;
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("| ", 0) != 0) continue;
+    std::vector<std::string> cells;
+    size_t start = 1;
+    for (size_t bar = line.find('|', start); bar != std::string::npos;
+         bar = line.find('|', start)) {
+      std::string cell = line.substr(start, bar - start);
+      cell.erase(0, cell.find_first_not_of(' '));
+      cell.erase(cell.find_last_not_of(' ') + 1);
+      for (size_t at = cell.find("**"); at != std::string::npos; at = cell.find("**")) {
+        cell.erase(at, 2);
+      }
+      for (size_t at = cell.find("\\_"); at != std::string::npos; at = cell.find("\\_")) {
+        cell.erase(at, 1);
+      }
+      cells.push_back(cell);
+      start = bar + 1;
+    }
+    lines.push_back(cells);
+  }
+  std::vector<std::map<std::string, std::string>> rows;
+  for (size_t r = 2; r < lines.size(); ++r) {  // after the header and the alignment row
+    std::map<std::string, std::string> row;
+    for (size_t c = 0; c < lines[r].size() && c < lines[0].size(); ++c) {
+      row[lines[0][c]] = lines[r][c];
+    }
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+// Key of a row of per_split.csv / predictions.csv.
+std::string RowKey(const std::string& model, const std::string& learner, const std::string& variant,
+                   const std::string& split) {
+  return model + "/" + learner + "/" + variant + "/" + split;
+}
+
+const char* PipelineLabel(const std::string& variant) {
+  if (variant == "none") return "no diffusion";
+  if (variant == "idde") return "ID-DE";
+  if (variant == "tuned") return "tuned";
+  return "?";
+}
+
+// What every run with learners must hold between its files, whatever the configuration:
+//   predictions.csv -> per_split.csv: each (model, learner, variant, split)'s compensated mean,
+//     max and rms position errors recomputed from its rows (|compensated - measured|; 10
+//     significant digits a coordinate, so within 2e-6 mm);
+//   per_split.csv -> metrics.json: each learner variant's mean and std over the splits (10
+//     significant digits a value: 1e-9 relative);
+//   metrics.json -> tables/learners.md and learners.csv: the values shown are those of
+//   metrics.json.
+void ExpectConsistentFiles(const fs::path& run) {
+  const CsvTable per_split = ReadCsv(run / "per_split.csv");
+  const CsvTable predictions = ReadCsv(run / "predictions.csv");
+  const ConfigNode metrics = ReadJsonFile((run / "metrics.json").string());
+  ASSERT_FALSE(per_split.rows.empty());
+  ASSERT_FALSE(predictions.rows.empty());
+  std::map<std::string, size_t> split_row;
+  for (size_t r = 0; r < per_split.rows.size(); ++r) {
+    split_row[RowKey(per_split.Cell(r, "model"), per_split.Cell(r, "learner"),
+                     per_split.Cell(r, "variant"), per_split.Cell(r, "split"))] = r;
+  }
+  // 1. predictions.csv against per_split.csv.
+  std::map<std::string, std::vector<double>> norms;
+  for (size_t r = 0; r < predictions.rows.size(); ++r) {
+    double squared = 0;
+    for (const char* axis : {"x", "y", "z"}) {
+      const double d = predictions.Number(r, std::string("compensated_") + axis) -
+                       predictions.Number(r, std::string("measured_") + axis);
+      squared += d * d;
+    }
+    norms[RowKey(predictions.Cell(r, "model"), predictions.Cell(r, "learner"),
+                 predictions.Cell(r, "variant"), predictions.Cell(r, "split"))]
+        .push_back(std::sqrt(squared));
+  }
+  size_t learner_rows = 0;
+  for (size_t r = 0; r < per_split.rows.size(); ++r) {
+    learner_rows += per_split.Cell(r, "learner") != "";
+  }
+  EXPECT_EQ(norms.size(), learner_rows)
+      << "one group of predictions per learner row of per_split.csv";
+  for (const auto& [key, values] : norms) {
+    SCOPED_TRACE("predictions.csv " + key);
+    ASSERT_EQ(split_row.count(key), 1u) << "not in per_split.csv";
+    const size_t r = split_row[key];
+    double max = 0, squares = 0;
+    for (double v : values) {
+      max = std::max(max, v);
+      squares += v * v;
+    }
+    const double rms = std::sqrt(squares / static_cast<double>(values.size()));
+    EXPECT_NEAR(per_split.Number(r, "compensated_mean_mm"), Mean(values), 2e-6);
+    EXPECT_NEAR(per_split.Number(r, "compensated_max_mm"), max, 2e-6);
+    EXPECT_NEAR(per_split.Number(r, "compensated_rms_mm"), rms, 2e-6);
+  }
+  // 2. per_split.csv against metrics.json, and 3. metrics.json against the learners table.
+  const std::vector<std::map<std::string, std::string>> table =
+      ReadMarkdownTable(run / "tables" / "learners.md");
+  const CsvTable table_csv = ReadCsv(run / "tables" / "learners.csv");
+  const ConfigNode* learners = metrics.Find("learners");
+  ASSERT_NE(learners, nullptr);
+  ASSERT_FALSE(learners->items().empty());
+  const bool several_models = [&] {
+    for (const ConfigNode& l : learners->items()) {
+      if (l.Find("model")->text() != learners->items()[0].Find("model")->text()) return true;
+    }
+    return false;
+  }();
+  size_t honest = 0;
+  for (const ConfigNode& entry : learners->items()) {
+    const std::string model = entry.Find("model")->text(), name = entry.Find("name")->text(),
+                      variant = entry.Find("variant")->text();
+    SCOPED_TRACE("metrics.json learner " + model + " " + name + " " + variant);
+    std::map<std::string, std::vector<double>> columns;
+    for (size_t r = 0; r < per_split.rows.size(); ++r) {
+      if (per_split.Cell(r, "model") != model || per_split.Cell(r, "learner") != name ||
+          per_split.Cell(r, "variant") != variant) {
+        continue;
+      }
+      EXPECT_EQ(per_split.Cell(r, "split"), std::to_string(columns["compensated_mean_mm"].size()));
+      for (const char* m : {"compensated_mean_mm", "compensated_max_mm", "compensated_rms_mm",
+                            "residual_mae", "residual_mse", "residual_r2"}) {
+        columns[m].push_back(per_split.Number(r, m));
+      }
+    }
+    ASSERT_EQ(static_cast<long long>(columns["compensated_mean_mm"].size()),
+              static_cast<long long>(JsonNumber(metrics, "protocol.splits")));
+    const auto check = [&](const std::string& json, const std::string& column) {
+      const std::vector<double>& v = columns[column];
+      const double scale = std::abs(Mean(v)) + SampleStd(v);
+      ExpectRelative(JsonNumber(entry, json), Mean(v), json);
+      ExpectRelative(JsonNumber(entry, json + "_std"), SampleStd(v), json + "_std", 0,
+                     2e-9 * scale);
+    };
+    check("compensated.test.mean_mm", "compensated_mean_mm");
+    check("compensated.test.max_mm", "compensated_max_mm");
+    check("compensated.test.rms_mm", "compensated_rms_mm");
+    check("residual.test.mae", "residual_mae");
+    check("residual.test.mse", "residual_mse");
+    check("residual.test.r2", "residual_r2");
+    if (variant == "leaky") continue;  // never in the learners table
+    // The table row of this variant: learner label and pipeline.
+    const std::string label = several_models ? model + " " + name : name;
+    const std::map<std::string, std::string>* row = nullptr;
+    for (const auto& candidate : table) {
+      if (candidate.at("learner") == label && candidate.at("pipeline") == PipelineLabel(variant)) {
+        EXPECT_EQ(row, nullptr) << "two rows";
+        row = &candidate;
+      }
+    }
+    ASSERT_NE(row, nullptr) << "no row " << label << " / " << PipelineLabel(variant);
+    const auto shown = [&](const std::string& column, const std::string& json) {
+      EXPECT_EQ(row->at(column),
+                MeanStdText(JsonNumber(entry, json), JsonNumber(entry, json + "_std")))
+          << column;
+    };
+    shown("compensated mean [mm]", "compensated.test.mean_mm");
+    shown("compensated max [mm]", "compensated.test.max_mm");
+    shown("residual MSE [mm²]", "residual.test.mse");
+    shown("residual R²", "residual.test.r2");
+    shown("residual MAE [mm]", "residual.test.mae");
+    // The CSV form of the table: every digit.
+    ASSERT_LT(honest, table_csv.rows.size());
+    EXPECT_EQ(table_csv.Cell(honest, "learner"), label);
+    EXPECT_EQ(table_csv.Cell(honest, "pipeline"), PipelineLabel(variant));
+    ExpectRelative(table_csv.Number(honest, "compensated mean [mm]"),
+                   JsonNumber(entry, "compensated.test.mean_mm"), "learners.csv compensated mean",
+                   1e-15, 0);
+    ExpectRelative(table_csv.Number(honest, "compensated max_std [mm]"),
+                   JsonNumber(entry, "compensated.test.max_mm_std"), "learners.csv max std", 1e-15,
+                   0);
+    ++honest;
+  }
+  EXPECT_EQ(honest, table.size());
+  EXPECT_EQ(honest, table_csv.rows.size());
+}
+
 TEST_F(RunnerTest, WritesACompleteRunDirectory) {
   RunOptions options;
   options.config_path = WriteConfig(Config(
@@ -207,6 +499,168 @@ TEST_F(RunnerTest, WritesACompleteRunDirectory) {
   }
   EXPECT_NE(Slurp(run / "config.resolved.yaml").find("samples: 20"), std::string::npos);
   EXPECT_NE(report.summary.find("gbdt"), std::string::npos);
+  // The numbers: predictions.csv, per_split.csv, metrics.json and the learners table agree (the
+  // leaky variant included).
+  ExpectConsistentFiles(run);
+  const ConfigNode metrics_tree = ReadJsonFile((run / "metrics.json").string());
+  int leaky = 0;
+  for (const ConfigNode& entry : metrics_tree.Find("learners")->items()) {
+    leaky += entry.Find("variant")->text() == "leaky";
+  }
+  EXPECT_EQ(leaky, 2);
+}
+
+// The numbers of the tables against a recomputation of every split with the library's stages
+// (FittedPipeline on the split's training rows, the same configuration and seed), 1e-9 relative:
+// per_split.csv (10 significant digits) for every learner, variant and split, the calibration
+// rows, predictions.csv, metrics.json's means and tables/*.md.
+TEST_F(RunnerTest, WrittenNumbersAreTheRecomputedOnes) {
+  RunOptions options;
+  options.config_path = WriteConfig(Config("outputs: {figures: false}\n"));
+  options.out_dir = (dir_ / "run").string();
+  RunExperiment(options);
+  const fs::path run = options.out_dir;
+  ExpectConsistentFiles(run);
+
+  const ExperimentConfig config = LoadExperimentConfig(options.config_path);
+  const PoseDataset data =
+      ReadPoseCsv(std::string(IDCAL_SOURCE_DIR) + "/data/ur10/ur10_laser_tracker.csv");
+  const std::vector<TrainTestSplit> splits = MakeSplits(config.split, data.NumPoses());
+  ASSERT_EQ(splits.size(), 3u);
+  const CsvTable per_split = ReadCsv(run / "per_split.csv");
+  const CsvTable predictions = ReadCsv(run / "predictions.csv");
+  const ConfigNode metrics = ReadJsonFile((run / "metrics.json").string());
+  // 2 learners x 2 variants x 3 splits + 3 calibration rows; 2 x 2 x 3 x 18 predictions.
+  ASSERT_EQ(per_split.rows.size(), 2u * 2 * 3 + 3);
+  ASSERT_EQ(predictions.rows.size(), 2u * 2 * 3 * 18);
+  const auto find_row = [&](const std::string& learner, const std::string& variant, size_t split) {
+    for (size_t r = 0; r < per_split.rows.size(); ++r) {
+      if (per_split.Cell(r, "model") == "mdh" && per_split.Cell(r, "learner") == learner &&
+          per_split.Cell(r, "variant") == variant &&
+          per_split.Cell(r, "split") == std::to_string(split)) {
+        return r;
+      }
+    }
+    ADD_FAILURE() << "per_split.csv has no row " << learner << " " << variant << " " << split;
+    return size_t{0};
+  };
+  const auto find_entry = [&](const std::string& learner, const std::string& variant) {
+    for (const ConfigNode& entry : metrics.Find("learners")->items()) {
+      if (entry.Find("name")->text() == learner && entry.Find("variant")->text() == variant) {
+        return &entry;
+      }
+    }
+    ADD_FAILURE() << "metrics.json has no learner " << learner << " " << variant;
+    return &metrics;
+  };
+  std::vector<double> geometric_mean, geometric_max, nominal_mean;
+  for (size_t l = 0; l < config.learners.size(); ++l) {
+    for (const std::string variant : {"none", "idde"}) {
+      PipelineConfig pipeline = config.Pipeline(0, static_cast<int>(l));
+      pipeline.calibration.calibrator.compute_covariance = false;
+      pipeline.diffusion.enabled = variant == "idde";
+      const std::string learner = pipeline.learner.name;
+      std::vector<double> compensated_mean, compensated_max, residual_mse;
+      for (size_t s = 0; s < splits.size(); ++s) {
+        SCOPED_TRACE(learner + " " + variant + " split " + std::to_string(s));
+        const PoseDataset train = data.Subset(splits[s].train), test = data.Subset(splits[s].test);
+        const FittedPipeline fitted = FittedPipeline::Fit(pipeline, train);
+        const PipelinePrediction prediction = fitted.Predict(test);
+        const Eigen::MatrixXd measured = fitted.geometry().InBase(test).measured;
+        const ErrorStats compensated = PositionErrorStats(prediction.compensated, measured);
+        const ErrorStats geometric = PositionErrorStats(prediction.geometric, measured);
+        const ErrorStats nominal =
+            PositionErrorStats(fitted.geometry().NominalPositions(test), measured);
+        const RegressionMetrics residual =
+            EvaluateRegression(fitted.geometry().Residuals(test), prediction.residual);
+        compensated_mean.push_back(compensated.mean_mm);
+        compensated_max.push_back(compensated.max_mm);
+        residual_mse.push_back(residual.mean_mse);
+        const size_t r = find_row(learner, variant, s);
+        ExpectRelative(per_split.Number(r, "compensated_mean_mm"), compensated.mean_mm,
+                       "compensated mean");
+        ExpectRelative(per_split.Number(r, "compensated_max_mm"), compensated.max_mm,
+                       "compensated max");
+        ExpectRelative(per_split.Number(r, "compensated_rms_mm"), compensated.rms_mm,
+                       "compensated rms");
+        ExpectRelative(per_split.Number(r, "geometric_mean_mm"), geometric.mean_mm,
+                       "geometric mean");
+        ExpectRelative(per_split.Number(r, "geometric_max_mm"), geometric.max_mm, "geometric max");
+        ExpectRelative(per_split.Number(r, "nominal_mean_mm"), nominal.mean_mm, "nominal mean");
+        ExpectRelative(per_split.Number(r, "residual_mae"), residual.mean_mae, "residual MAE");
+        ExpectRelative(per_split.Number(r, "residual_mse"), residual.mean_mse, "residual MSE");
+        ExpectRelative(per_split.Number(r, "residual_r2"), residual.mean_r2, "residual R2");
+        // The split's rows of predictions.csv: its test poses in order, the predicted residual and
+        // the compensated position (10 significant digits: 1e-9 relative, 1e-6 mm).
+        int i = 0;
+        for (size_t p = 0; p < predictions.rows.size(); ++p) {
+          if (predictions.Cell(p, "learner") != learner ||
+              predictions.Cell(p, "variant") != variant ||
+              predictions.Cell(p, "split") != std::to_string(s)) {
+            continue;
+          }
+          ASSERT_LT(i, test.NumPoses());
+          EXPECT_EQ(std::stoll(predictions.Cell(p, "id")), test.ids[i]);
+          for (int c = 0; c < 3; ++c) {
+            const std::string axis(1, "xyz"[c]);
+            ExpectRelative(predictions.Number(p, "pred_residual_" + axis),
+                           prediction.residual(i, c), "predicted residual " + axis, 1e-9, 1e-15);
+            EXPECT_NEAR(predictions.Number(p, "compensated_" + axis), prediction.compensated(i, c),
+                        1e-6);
+            EXPECT_NEAR(predictions.Number(p, "measured_" + axis), measured(i, c), 1e-6);
+          }
+          ++i;
+        }
+        EXPECT_EQ(i, test.NumPoses());
+        if (l == 0 && variant == "none") {
+          geometric_mean.push_back(geometric.mean_mm);
+          geometric_max.push_back(geometric.max_mm);
+          nominal_mean.push_back(nominal.mean_mm);
+        }
+      }
+      // metrics.json: the mean and std over the splits of the recomputed values.
+      const ConfigNode& entry = *find_entry(learner, variant);
+      ExpectRelative(JsonNumber(entry, "compensated.test.mean_mm"), Mean(compensated_mean),
+                     learner + " " + variant + " metrics.json compensated mean");
+      ExpectRelative(JsonNumber(entry, "compensated.test.mean_mm_std"), SampleStd(compensated_mean),
+                     learner + " " + variant + " metrics.json compensated mean std");
+      ExpectRelative(JsonNumber(entry, "compensated.test.max_mm"), Mean(compensated_max),
+                     learner + " " + variant + " metrics.json compensated max");
+      ExpectRelative(JsonNumber(entry, "residual.test.mse"), Mean(residual_mse),
+                     learner + " " + variant + " metrics.json residual MSE");
+    }
+  }
+  // The geometric stage: the calibration rows of per_split.csv, metrics.json and the calibration
+  // table.
+  for (size_t s = 0; s < splits.size(); ++s) {
+    const size_t r = find_row("", "calibration", s);
+    ExpectRelative(per_split.Number(r, "geometric_mean_mm"), geometric_mean[s],
+                   "calibration row mean");
+    ExpectRelative(per_split.Number(r, "geometric_max_mm"), geometric_max[s],
+                   "calibration row max");
+    ExpectRelative(per_split.Number(r, "nominal_mean_mm"), nominal_mean[s],
+                   "calibration row nominal");
+    EXPECT_TRUE(per_split.Cell(r, "compensated_mean_mm").empty());
+  }
+  ExpectRelative(JsonNumber(metrics, "geometric.test.mean_mm"), Mean(geometric_mean),
+                 "geometric mean");
+  ExpectRelative(JsonNumber(metrics, "geometric.test.max_mm"), Mean(geometric_max),
+                 "geometric max");
+  ExpectRelative(JsonNumber(metrics, "nominal.test.mean_mm"), Mean(nominal_mean), "nominal mean");
+  const ConfigNode& calibration = metrics.Find("calibration")->items().at(0);
+  ExpectRelative(JsonNumber(calibration, "held_out.test.mean_mm"), Mean(geometric_mean),
+                 "calibration[0] held-out mean");
+  const auto calibration_table = ReadMarkdownTable(run / "tables" / "calibration.md");
+  ASSERT_EQ(calibration_table.size(), 1u);
+  EXPECT_EQ(calibration_table[0].at("model"), "mdh");
+  EXPECT_EQ(calibration_table[0].at("held-out mean [mm]"),
+            MeanStdText(JsonNumber(calibration, "held_out.test.mean_mm"),
+                        JsonNumber(calibration, "held_out.test.mean_mm_std")));
+  EXPECT_EQ(calibration_table[0].at("held-out max [mm]"),
+            MeanStdText(Mean(geometric_max), SampleStd(geometric_max)));
+  char in_sample[32];
+  std::snprintf(in_sample, sizeof(in_sample), "%.3f", JsonNumber(calibration, "in_sample.mean_mm"));
+  EXPECT_EQ(calibration_table[0].at("in-sample mean [mm]"), in_sample);
 }
 
 TEST_F(RunnerTest, SameSeedSameNumbersAndOverridesApply) {

@@ -1,9 +1,12 @@
 // Conformance suite run against every kinematic error model of the factory.
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <memory>
 #include <set>
 #include <string>
+#include <vector>
 
 #include <ceres/cost_function.h>
 #include <gtest/gtest.h>
@@ -161,25 +164,55 @@ TEST_P(ModelConformance, AnalyticJacobianMatchesCentralDifferencesAndAutodiff) {
   }
 }
 
+// The autodiff residual evaluated twice: on doubles (no Jacobian asked) and on ceres::Jet (with
+// the Jacobian). Both residuals must be the model's; the Jacobian the Jet pass fills (3 x n,
+// row-major) must be the analytic one and central differences of Position, entry by entry; at
+// the nominal parameters and at perturbed ones (so that no derivative is trivially the nominal's).
 TEST_P(ModelConformance, JetAndDoubleEvaluationsAgree) {
   const PoseDataset data = Ur10Data();
   const auto model = Make(Ur10Geometry());
-  const Eigen::VectorXd params = model->NominalParameters();
-  for (int pose = 0; pose < data.NumPoses(); pose += 7) {
-    const Eigen::VectorXd q = data.q.row(pose).transpose();
-    const Eigen::Vector3d measured = data.measured.row(pose).transpose();
-    std::unique_ptr<ceres::CostFunction> cost(model->NewAutoDiffPositionResidual(q, measured));
-    ASSERT_EQ(cost->num_residuals(), 3);
-    const double* blocks[] = {params.data()};
-    double r_double[3], r_jet[3];
-    std::vector<double> jac(3 * model->NumParameters());
-    double* jacs[] = {jac.data()};
-    ASSERT_TRUE(cost->Evaluate(blocks, r_double, nullptr));  // double path
-    ASSERT_TRUE(cost->Evaluate(blocks, r_jet, jacs));        // ceres::Jet path
-    const Eigen::Vector3d expected = model->Position(params, q) - measured;
-    for (int c = 0; c < 3; ++c) {
-      EXPECT_NEAR(r_double[c], expected(c), 1e-12);
-      EXPECT_NEAR(r_jet[c], r_double[c], 1e-12);
+  const int n = model->NumParameters();
+  SyntheticRobotOptions perturb;
+  perturb.seed = 23;
+  const Eigen::VectorXd perturbed = MakeSyntheticRobot(*model, perturb, 1).true_parameters;
+  ASSERT_GT((perturbed - model->NominalParameters()).cwiseAbs().maxCoeff(), 0.0);
+  for (const Eigen::VectorXd& params : {model->NominalParameters(), perturbed}) {
+    for (int pose = 0; pose < data.NumPoses(); pose += 7) {
+      const Eigen::VectorXd q = data.q.row(pose).transpose();
+      const Eigen::Vector3d measured = data.measured.row(pose).transpose();
+      std::unique_ptr<ceres::CostFunction> cost(model->NewAutoDiffPositionResidual(q, measured));
+      ASSERT_EQ(cost->num_residuals(), 3);
+      ASSERT_EQ(cost->parameter_block_sizes(), std::vector<int32_t>{n});
+      const double* blocks[] = {params.data()};
+      double r_double[3], r_jet[3];
+      // NaN-filled: an entry the Jet pass does not write fails every comparison below.
+      std::vector<double> jac(3 * n, std::numeric_limits<double>::quiet_NaN());
+      double* jacs[] = {jac.data()};
+      ASSERT_TRUE(cost->Evaluate(blocks, r_double, nullptr));  // double path
+      ASSERT_TRUE(cost->Evaluate(blocks, r_jet, jacs));        // ceres::Jet path
+      const Eigen::Vector3d expected = model->Position(params, q) - measured;
+      for (int c = 0; c < 3; ++c) {
+        EXPECT_NEAR(r_double[c], expected(c), 1e-12);
+        EXPECT_NEAR(r_jet[c], r_double[c], 1e-12);
+      }
+      const Eigen::MatrixXd analytic = model->PositionJacobian(params, q);
+      ASSERT_EQ(analytic.rows(), 3);
+      ASSERT_EQ(analytic.cols(), n);
+      for (int k = 0; k < n; ++k) {
+        const double h = 1e-6 * std::max(1.0, std::abs(params(k)));
+        Eigen::VectorXd plus = params, minus = params;
+        plus(k) += h;
+        minus(k) -= h;
+        const Eigen::Vector3d fd = (model->Position(plus, q) - model->Position(minus, q)) / (2 * h);
+        for (int c = 0; c < 3; ++c) {
+          const double jet = jac[c * n + k];
+          EXPECT_NEAR(jet, analytic(c, k), 1e-9 * (1.0 + std::abs(analytic(c, k))))
+              << "Jet d r" << c << " / d " << model->Parameters()[k].name << ", pose " << pose;
+          EXPECT_NEAR(jet, fd(c), 1e-5 * (1.0 + std::abs(fd(c))))
+              << "Jet d r" << c << " / d " << model->Parameters()[k].name << ", pose " << pose
+              << " (central differences)";
+        }
+      }
     }
   }
 }

@@ -3,7 +3,9 @@
 //   gpr_sparse       the sparse GP forced on every training set
 //   gpr_auto_switch  approximation auto with exact_max_rows 45: the 20- to 40-row sets of the
 //                    suite stay exact, the 50- to 150-row sets switch to the sparse GP
+#include <algorithm>
 #include <cmath>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -28,31 +30,44 @@ struct Expectation {
   ParamMap params;                // settings that keep the suite fast or make a property exact
 };
 
-Expectation For(const std::string& name) {
-  if (name == "gbdt") return {1e-12, 0.8, 0.8, true, {}};
-  if (name == "xgboost") return {1e-4, 0.8, 0.8, true, {}};  // float32 internally
-  if (name == "random_forest") return {1e-12, 0.7, 0.7, true, {{"bootstrap", false}, {"n_estimators", 20LL}}};
-  if (name == "bayesian_ridge") return {1e-6, 0.99, 0.0, true, {}};
-  // SGD stops on a loss plateau (tol 1e-3) while the intercept still creeps under invscaling.
-  if (name == "sgd") return {0.12, 0.98, 0.0, false, {}};
-  if (name == "svr") return {0.1 + 1e-6, 0.95, 0.8, false, {}};  // epsilon-insensitive tube
-  // The MLP's weighted loss equals the duplicated one exactly, but hundreds of L-BFGS steps on a
-  // non-convex net amplify last-bit differences of the standardiser: not exact.
-  if (name == "mlp") return {0.05, 0.95, 0.8, false, {}};
-  if (name == "gpr") return {1e-3, 0.99, 0.9, false, {}};
-  if (name == "kernel_ridge") return {1e-9, 0.9, 0.8, true, {}};
-  // The mean of SVR (its tube) and GPR.
-  if (name == "ensemble") return {0.1, 0.95, 0.8, false, {}};
-  if (name == "gpr_sparse") {
-    return {1e-3, 0.99, 0.9, false,
-            {{"approximation", std::string("sparse")}, {"hyper_rows", 40LL},
-             {"inducing_points", 25LL}}};
-  }
-  if (name == "gpr_auto_switch") {
-    return {1e-3, 0.99, 0.9, false,
-            {{"exact_max_rows", 45LL}, {"hyper_rows", 45LL}, {"inducing_points", 30LL}}};
-  }
-  return {0, 0, 0, false, {}};
+// Every case of the suite, by name. A learner of the factory missing here is a failure of
+// EveryLearnerHasAnExpectation and of each of its conformance tests (never a zero expectation
+// that anything passes).
+const std::map<std::string, Expectation>& Expectations() {
+  static const std::map<std::string, Expectation> table = {
+      {"gbdt", {1e-12, 0.8, 0.8, true, {}}},
+      {"xgboost", {1e-4, 0.8, 0.8, true, {}}},  // float32 internally
+      {"random_forest", {1e-12, 0.7, 0.7, true, {{"bootstrap", false}, {"n_estimators", 20LL}}}},
+      {"bayesian_ridge", {1e-6, 0.99, 0.0, true, {}}},
+      // SGD stops on a loss plateau (tol 1e-3) while the intercept still creeps under invscaling.
+      {"sgd", {0.12, 0.98, 0.0, false, {}}},
+      {"svr", {0.1 + 1e-6, 0.95, 0.8, false, {}}},  // epsilon-insensitive tube
+      // The MLP's weighted loss equals the duplicated one exactly, but hundreds of L-BFGS steps on
+      // a non-convex net amplify last-bit differences of the standardiser: not exact.
+      {"mlp", {0.05, 0.95, 0.8, false, {}}},
+      {"gpr", {1e-3, 0.99, 0.9, false, {}}},
+      {"kernel_ridge", {1e-9, 0.9, 0.8, true, {}}},
+      // The mean of SVR (its tube) and GPR.
+      {"ensemble", {0.1, 0.95, 0.8, false, {}}},
+      {"gpr_sparse", {1e-3, 0.99, 0.9, false,
+                      {{"approximation", std::string("sparse")}, {"hyper_rows", 40LL},
+                       {"inducing_points", 25LL}}}},
+      {"gpr_auto_switch", {1e-3, 0.99, 0.9, false,
+                           {{"exact_max_rows", 45LL}, {"hyper_rows", 45LL},
+                            {"inducing_points", 30LL}}}},
+  };
+  return table;
+}
+
+// The expectation of a case, or null when the table has none.
+const Expectation* Find(const std::string& name) {
+  const auto it = Expectations().find(name);
+  return it == Expectations().end() ? nullptr : &it->second;
+}
+
+std::string MissingEntry(const std::string& name) {
+  return "learner '" + name + "' has no entry in the conformance table Expectations(): " +
+         "measure what it achieves and add one";
 }
 
 // The factory name of a case of the suite.
@@ -87,9 +102,18 @@ Eigen::MatrixXd Smooth(const Eigen::MatrixXd& X) {
 
 class LearnerConformance : public ::testing::TestWithParam<std::string> {
  protected:
-  std::unique_ptr<Regressor> Make() const {
-    return CreateRegressor(LearnerOf(GetParam()), For(GetParam()).params);
+  // A case without an expectation fails here, before its test body runs.
+  void SetUp() override {
+    expectation_ = Find(GetParam());
+    ASSERT_NE(expectation_, nullptr) << MissingEntry(GetParam());
   }
+  const Expectation& Expected() const { return *expectation_; }
+  std::unique_ptr<Regressor> Make() const {
+    return CreateRegressor(LearnerOf(GetParam()), Expected().params);
+  }
+
+ private:
+  const Expectation* expectation_ = nullptr;
 };
 
 TEST_P(LearnerConformance, NameAndCloneAreConsistent) {
@@ -108,18 +132,18 @@ TEST_P(LearnerConformance, FitsAConstant) {
   const Eigen::MatrixXd p = model->Predict(RandomInputs(25, 3, 2));
   ASSERT_EQ(p.rows(), 25);
   ASSERT_EQ(p.cols(), 1);
-  EXPECT_LE((p.array() - 3.7).abs().maxCoeff(), For(GetParam()).constant_tolerance);
+  EXPECT_LE((p.array() - 3.7).abs().maxCoeff(), Expected().constant_tolerance);
 }
 
 TEST_P(LearnerConformance, RecoversALinearFunction) {
   const Eigen::MatrixXd X = RandomInputs(150, 3, 3), Xt = RandomInputs(100, 3, 4);
   auto model = Make();
   model->Train(X, Linear(X));
-  EXPECT_GT(EvaluateRegression(Linear(Xt), model->Predict(Xt)).mean_r2, For(GetParam()).linear_r2);
+  EXPECT_GT(EvaluateRegression(Linear(Xt), model->Predict(Xt)).mean_r2, Expected().linear_r2);
 }
 
 TEST_P(LearnerConformance, RecoversASmoothFunction) {
-  const Expectation e = For(GetParam());
+  const Expectation& e = Expected();
   if (e.smooth_r2 <= 0) GTEST_SKIP() << "a linear model";
   const Eigen::MatrixXd X = RandomInputs(150, 3, 5), Xt = RandomInputs(100, 3, 6);
   auto model = Make();
@@ -141,7 +165,7 @@ TEST_P(LearnerConformance, TrainingTwiceGivesTheSameModel) {
 }
 
 TEST_P(LearnerConformance, WeightTwoEqualsADuplicatedRow) {
-  const Expectation e = For(GetParam());
+  const Expectation& e = Expected();
   const Eigen::MatrixXd X = RandomInputs(30, 3, 9);
   const Eigen::MatrixXd Y = Smooth(X);
   auto weighted = Make();
@@ -183,7 +207,7 @@ TEST_P(LearnerConformance, PerAxisModelPredictsEveryColumn) {
   const Eigen::MatrixXd X = RandomInputs(50, 3, 12);
   Eigen::MatrixXd Y(50, 3);
   Y << Linear(X), Smooth(X), Eigen::MatrixXd::Constant(50, 1, -1.0);
-  auto model = CreatePerAxisRegressor(LearnerOf(GetParam()), For(GetParam()).params);
+  auto model = CreatePerAxisRegressor(LearnerOf(GetParam()), Expected().params);
   model->Train(X, Y);
   EXPECT_EQ(model->NumOutputs(), 3);
   const Eigen::MatrixXd p = model->Predict(X.topRows(5));
@@ -195,6 +219,18 @@ INSTANTIATE_TEST_SUITE_P(AllLearners, LearnerConformance, ::testing::ValuesIn(Ca
                          [](const ::testing::TestParamInfo<std::string>& info) {
                            return info.param;
                          });
+
+// Every learner of the factory (and every variant case) has its own entry, and every entry is a
+// case of the suite.
+TEST(RegressorFactory, EveryLearnerHasAnExpectation) {
+  const std::vector<std::string> cases = Cases();
+  ASSERT_FALSE(RegressorNames().empty());
+  for (const std::string& name : cases) EXPECT_NE(Find(name), nullptr) << MissingEntry(name);
+  for (const auto& entry : Expectations()) {
+    EXPECT_NE(std::find(cases.begin(), cases.end(), entry.first), cases.end())
+        << "stale entry '" << entry.first << "': not a learner of the factory nor a variant case";
+  }
+}
 
 TEST(RegressorFactory, UnknownLearnerListsTheValidOnes) {
   try {

@@ -6,9 +6,12 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/QR>
+
 #include "idcal/core/error.h"
 #include "idcal/core/random.h"
 #include "idcal/data/csv_reader.h"
+#include "idcal/regression/metrics.h"
 #include "idcal/regression/per_axis_regressor.h"
 #include "idcal/regression/standardized_regressor.h"
 
@@ -200,18 +203,43 @@ TEST(SgdTest, ZeroWeightRowsDoNotPull) {
   EXPECT_NEAR(fit(3), 0.0, 0.05);
 }
 
+// A real fit of the UR10 residuals on the joint angles, not merely a small one: in sample, each
+// axis's R^2 must clear the mean predictor's (0 by definition; the zero predictor's is -0.024,
+// -0.010 and -0.0002 on x, y, z), and the fitted values must follow the least-squares plane of the
+// same rows. The SGD defaults (which stop on a loss plateau) measured 0.138, 0.080, 0.295 (mean
+// 0.171; least squares: 0.177, 0.250, 0.436) and correlations 0.90, 0.59, 0.85 with the
+// least-squares fit; required: R^2 above 0.10, 0.05, 0.20 (mean 0.12) and correlations above 0.4.
+// (Held out, no linear model of q beats the mean on these 18 poses: least squares has R^2 -5.2,
+// -11.3, -0.43 there, so that is not asked.)
 TEST(SgdTest, TrainsPerAxisOnTheUr10Residuals) {
   const PoseDataset data =
       ReadPoseCsv(std::string(IDCAL_SOURCE_DIR) + "/data/ur10/ur10_laser_tracker.csv");
   ASSERT_TRUE(data.residual.has_value());
+  const Eigen::MatrixXd X = data.q.topRows(42), Y = data.residual->topRows(42);
   StandardizedRegressor model(std::make_unique<PerAxisRegressor>(NewSgdRegressor()), false);
-  model.Train(data.q.topRows(42), data.residual->topRows(42));
+  model.Train(X, Y);
   const Eigen::MatrixXd predicted = model.Predict(data.q.bottomRows(18));
   EXPECT_EQ(predicted.rows(), 18);
   EXPECT_EQ(predicted.cols(), 3);
   EXPECT_TRUE(predicted.allFinite());
-  // Linear models of sub-millimetre residuals stay sub-millimetre-ish.
-  EXPECT_LT(predicted.cwiseAbs().maxCoeff(), 5.0);
+  const Eigen::MatrixXd fitted = model.Predict(X);
+  ASSERT_TRUE(fitted.allFinite());
+  const RegressionMetrics in_sample = EvaluateRegression(Y, fitted);
+  const double min_r2[3] = {0.10, 0.05, 0.20};
+  for (int k = 0; k < 3; ++k) EXPECT_GT(in_sample.r2(k), min_r2[k]) << "axis " << k;
+  EXPECT_GT(in_sample.mean_r2, 0.12);
+  // Ordinary least squares with an intercept on the same rows, by QR.
+  Eigen::MatrixXd A(42, 7);
+  A << X, Eigen::VectorXd::Ones(42);
+  const Eigen::MatrixXd least_squares = A * A.colPivHouseholderQr().solve(Y);
+  for (int k = 0; k < 3; ++k) {
+    const Eigen::VectorXd a = fitted.col(k).array() - fitted.col(k).mean();
+    const Eigen::VectorXd b = least_squares.col(k).array() - least_squares.col(k).mean();
+    // A constant prediction has no variance: NaN, which fails the comparison too.
+    EXPECT_GT(a.dot(b) / (a.norm() * b.norm()), 0.4) << "axis " << k;
+    EXPECT_LE(in_sample.r2(k), EvaluateRegression(Y.col(k), least_squares.col(k)).r2(0) + 1e-12)
+        << "axis " << k << ": no linear model fits the training rows better than least squares";
+  }
 }
 
 TEST(SgdTest, DivergenceIsReported) {
