@@ -20,7 +20,8 @@ import numpy as np
 from . import _idcal
 from ._idcal import InputError, Poses, Robot, CalibrationResult  # noqa: F401
 from ._idcal import learner_names, describe_learner, describe_learner_briefly  # noqa: F401
-from ._idcal import describe_diffusion  # noqa: F401
+from ._idcal import describe_diffusion, describe_pipeline  # noqa: F401
+from ._estimators import declared_defaults  # noqa: F401
 from ._estimators import (  # noqa: F401
     IdcalRegressor, IDDERegressor, make_learner, LEARNER_CLASSES,
     GBDTRegressor, XGBoostRegressor, RandomForestRegressor, BayesianRidgeRegressor,
@@ -218,7 +219,14 @@ class Calibration:
                 f"{int(np.sum(~r.fixed))} of {len(r.parameter_names)} parameters free>")
 
 
-def calibrate(poses, model="mcpc", robot="ur10", *, frame=None, loss=None, settings=None, **keys):
+_PIPELINE = declared_defaults(_idcal.describe_pipeline())
+_DIFFUSION = declared_defaults(_idcal.describe_diffusion())
+
+
+# The defaults of model and robot are the declared ones of calibration.model and
+# calibration.robot (not restated here).
+def calibrate(poses, model=_PIPELINE["calibration.model"], robot=_PIPELINE["calibration.robot"],
+              *, frame=None, loss=None, settings=None, **keys):
     """Geometric calibration of a kinematic error model, as ``idcal calibrate`` does it.
 
     poses: :class:`Poses`, a path, a DataFrame or a (q, measured) tuple.
@@ -247,8 +255,11 @@ def calibrate(poses, model="mcpc", robot="ur10", *, frame=None, loss=None, setti
 
 # --- ID-DE ------------------------------------------------------------------------------------
 
-def diffuse(X, Y, membership="normal", skew="mtd", mu=(0.99,), samples=-1, weights=True,
-            printed_eq7=False, plateau_fraction=0.5, seed=0, return_info=False):
+# The defaults are the declared ones of the config keys diffusion.* (not restated here).
+def diffuse(X, Y, membership=_DIFFUSION["membership"], skew=_DIFFUSION["skew"],
+            mu=tuple(_DIFFUSION["mu"]), samples=_DIFFUSION["samples"],
+            weights=_DIFFUSION["weights"], printed_eq7=_DIFFUSION["printed_eq7"],
+            plateau_fraction=_DIFFUSION["plateau_fraction"], seed=0, return_info=False):
     """Information-diffusion data enhancement of a training set (X m x d, Y m x k or m).
 
     Returns (X_enhanced, Y_enhanced, weights): the m real rows first (weight 1), then the kept

@@ -42,6 +42,12 @@ def _default_value(field):
         return text[1:-1]
     if text in ("true", "false"):
         return text == "true"
+    if text.startswith("[") and text.endswith("]"):
+        import json
+        try:
+            return json.loads(text)  # a list of numbers (or quoted names)
+        except ValueError:
+            return text
     if re.fullmatch(r"[-+]?[0-9]+", text):
         return int(text)
     try:
@@ -235,14 +241,27 @@ def make_learner(name, **params):
     return LEARNER_CLASSES[name](**params)
 
 
+def declared_defaults(fields):
+    """{key: default as a Python value} of described fields (describe_diffusion(),
+    describe_pipeline(), ...)."""
+    return {f["name"]: _default_value(f) for f in fields}
+
+
+_DIFFUSION = declared_defaults(_idcal.describe_diffusion())
+
+
 class IDDERegressor(_EstimatorProtocol):
     """ID-DE in front of any regressor: ``fit`` enhances the training set (idcal.diffuse, on the
     data it is given only: inside cross-validation, on each training fold) and fits a clone of
     ``estimator`` on it, with the ID-DE weights when ``weights`` is on and the estimator takes
     sample weights (as the pipeline does)."""
 
-    def __init__(self, estimator=None, *, membership="normal", skew="mtd", mu=(0.99,),
-                 samples=-1, weights=True, printed_eq7=False, plateau_fraction=0.5, seed=0):
+    # The defaults are the declared ones of the config keys diffusion.* (not restated here).
+    def __init__(self, estimator=None, *, membership=_DIFFUSION["membership"],
+                 skew=_DIFFUSION["skew"], mu=tuple(_DIFFUSION["mu"]),
+                 samples=_DIFFUSION["samples"], weights=_DIFFUSION["weights"],
+                 printed_eq7=_DIFFUSION["printed_eq7"],
+                 plateau_fraction=_DIFFUSION["plateau_fraction"], seed=0):
         self.estimator = estimator
         self.membership = membership
         self.skew = skew

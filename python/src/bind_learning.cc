@@ -12,6 +12,7 @@
 #include "idcal/diffusion/diffusion_enhancer.h"
 #include "idcal/experiment/config_loader.h"
 #include "idcal/experiment/runner.h"
+#include "idcal/pipeline/pipeline_config.h"
 #include "idcal/regression/regressor_factory.h"
 
 namespace idcal {
@@ -92,6 +93,13 @@ void BindLearning(py::module_& m) {
     for (const DescribedField& f : DescribeFields(FieldsOf(&defaults))) out.append(FieldDict(f));
     return out;
   }, "the ID-DE options (the config keys diffusion.*)");
+  m.def("describe_pipeline", [] {
+    PipelineConfig defaults;
+    py::list out;
+    for (const DescribedField& f : DescribeFields(FieldsOf(&defaults))) out.append(FieldDict(f));
+    return out;
+  }, "every key of one pipeline (data.frame, calibration.*, residuals.source, diffusion.*, "
+     "learner.*, seed), with its declared default");
 
   m.def("_run_experiment", [](const std::string& config_path, const py::handle& overrides,
                               const std::string& out, bool force, bool progress,
