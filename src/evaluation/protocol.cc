@@ -190,28 +190,47 @@ TunedPipeline TunePipeline(const PipelineConfig& config, const TuningOptions& tu
   return out;
 }
 
+namespace {
+
+// Every per-split metric: its name and where a split keeps it (one table for MetricNames and
+// Values).
+struct MetricEntry {
+  const char* name;
+  double (*value)(const SplitOutcome& s);
+};
+
+const std::vector<MetricEntry>& Metrics() {
+  static const std::vector<MetricEntry> metrics = {
+      {"compensated_mean_mm", [](const SplitOutcome& s) { return s.compensated.mean_mm; }},
+      {"compensated_max_mm", [](const SplitOutcome& s) { return s.compensated.max_mm; }},
+      {"compensated_rms_mm", [](const SplitOutcome& s) { return s.compensated.rms_mm; }},
+      {"geometric_mean_mm", [](const SplitOutcome& s) { return s.geometric.mean_mm; }},
+      {"geometric_max_mm", [](const SplitOutcome& s) { return s.geometric.max_mm; }},
+      {"nominal_mean_mm", [](const SplitOutcome& s) { return s.nominal.mean_mm; }},
+      {"nominal_max_mm", [](const SplitOutcome& s) { return s.nominal.max_mm; }},
+      {"residual_mae", [](const SplitOutcome& s) { return s.residual.mean_mae; }},
+      {"residual_mse", [](const SplitOutcome& s) { return s.residual.mean_mse; }},
+      {"residual_r2", [](const SplitOutcome& s) { return s.residual.mean_r2; }},
+  };
+  return metrics;
+}
+
+}  // namespace
+
 std::vector<std::string> MetricNames() {
-  return {"compensated_mean_mm", "compensated_max_mm", "compensated_rms_mm", "geometric_mean_mm",
-          "geometric_max_mm",    "nominal_mean_mm",    "nominal_max_mm",    "residual_mae",       "residual_mse",
-          "residual_r2"};
+  std::vector<std::string> out;
+  for (const MetricEntry& m : Metrics()) out.push_back(m.name);
+  return out;
 }
 
 std::vector<double> ProtocolResult::Values(const std::string& metric) const {
-  std::vector<double> out;
-  for (const SplitOutcome& s : splits) {
-    if (metric == "compensated_mean_mm") out.push_back(s.compensated.mean_mm);
-    else if (metric == "compensated_max_mm") out.push_back(s.compensated.max_mm);
-    else if (metric == "compensated_rms_mm") out.push_back(s.compensated.rms_mm);
-    else if (metric == "geometric_mean_mm") out.push_back(s.geometric.mean_mm);
-    else if (metric == "geometric_max_mm") out.push_back(s.geometric.max_mm);
-    else if (metric == "nominal_mean_mm") out.push_back(s.nominal.mean_mm);
-    else if (metric == "nominal_max_mm") out.push_back(s.nominal.max_mm);
-    else if (metric == "residual_mae") out.push_back(s.residual.mean_mae);
-    else if (metric == "residual_mse") out.push_back(s.residual.mean_mse);
-    else if (metric == "residual_r2") out.push_back(s.residual.mean_r2);
-    else throw std::invalid_argument("unknown metric '" + metric + "'");
+  for (const MetricEntry& m : Metrics()) {
+    if (metric != m.name) continue;
+    std::vector<double> out;
+    for (const SplitOutcome& s : splits) out.push_back(m.value(s));
+    return out;
   }
-  return out;
+  throw std::invalid_argument("unknown metric '" + metric + "'");
 }
 
 std::vector<GeometricFit> FitSplitGeometries(const PoseDataset& data,

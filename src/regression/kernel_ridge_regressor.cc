@@ -9,9 +9,17 @@
 
 namespace idcal {
 
+const EnumNames<KernelRidgeKernel>& KernelRidgeKernelNames() {
+  static const EnumNames<KernelRidgeKernel> names = {{KernelRidgeKernel::kRbf, "rbf"},
+                                                     {KernelRidgeKernel::kLaplacian, "laplacian"},
+                                                     {KernelRidgeKernel::kPolynomial, "polynomial"},
+                                                     {KernelRidgeKernel::kLinear, "linear"}};
+  return names;
+}
+
 void KernelRidgeOptions::DeclareFields(FieldVisitor* v) {
   v->Visit(Field("alpha", "ridge strength").Above(0), &alpha);
-  v->Visit(Field("kernel", "kernel").Choices({"rbf", "laplacian", "polynomial", "linear"}), &kernel);
+  VisitEnum(v, Field("kernel", "kernel"), KernelRidgeKernelNames(), &kernel);
   v->Visit(Field("gamma", "kernel coefficient (0 = 1 / number of inputs)").Min(0), &gamma);
   v->Visit(Field("degree", "polynomial kernel degree").Range(1, 10), &degree);
   v->Visit(Field("coef0", "polynomial kernel offset"), &coef0);
@@ -36,10 +44,6 @@ class KernelRidgeRegressor final : public SingleOutputRegressor {
   explicit KernelRidgeRegressor(const KernelRidgeOptions& options) : options_(options) {
     std::string error;
     if (!options_.IsValid(&error)) throw std::invalid_argument(error);
-    const char* kinds[] = {"rbf", "laplacian", "polynomial", "linear"};
-    for (int k = 0; k < 4; ++k) {
-      if (options_.kernel == kinds[k]) kind_ = k;
-    }
   }
   std::string Name() const override { return "kernel_ridge"; }
   std::unique_ptr<Regressor> Clone() const override {
@@ -71,14 +75,19 @@ class KernelRidgeRegressor final : public SingleOutputRegressor {
       for (Eigen::Index j = 0; j < B.rows(); ++j) {
         const auto a = A.row(i), b = B.row(j);
         double k = 0.0;
-        if (kind_ == 0) {
-          k = std::exp(-gamma_ * (a - b).squaredNorm());
-        } else if (kind_ == 1) {
-          k = std::exp(-gamma_ * (a - b).cwiseAbs().sum());
-        } else if (kind_ == 2) {
-          k = std::pow(gamma_ * a.dot(b) + options_.coef0, options_.degree);
-        } else {
-          k = a.dot(b);
+        switch (options_.kernel) {
+          case KernelRidgeKernel::kRbf:
+            k = std::exp(-gamma_ * (a - b).squaredNorm());
+            break;
+          case KernelRidgeKernel::kLaplacian:
+            k = std::exp(-gamma_ * (a - b).cwiseAbs().sum());
+            break;
+          case KernelRidgeKernel::kPolynomial:
+            k = std::pow(gamma_ * a.dot(b) + options_.coef0, options_.degree);
+            break;
+          case KernelRidgeKernel::kLinear:
+            k = a.dot(b);
+            break;
         }
         K(i, j) = k;
       }
@@ -90,7 +99,6 @@ class KernelRidgeRegressor final : public SingleOutputRegressor {
   Eigen::MatrixXd X_;
   Eigen::VectorXd dual_;
   double gamma_ = 1.0;
-  int kind_ = 0;  // rbf, laplacian, polynomial, linear
 };
 
 }  // namespace

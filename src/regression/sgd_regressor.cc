@@ -12,26 +12,28 @@
 
 namespace idcal {
 
-namespace {
-
-const std::vector<std::string>& PenaltyNames() {
-  static const std::vector<std::string> names = {"l2", "l1", "elasticnet", "none"};
+const EnumNames<SgdPenalty>& SgdPenaltyNames() {
+  static const EnumNames<SgdPenalty> names = {{SgdPenalty::kL2, "l2"},
+                                              {SgdPenalty::kL1, "l1"},
+                                              {SgdPenalty::kElasticNet, "elasticnet"},
+                                              {SgdPenalty::kNone, "none"}};
   return names;
 }
 
-const std::vector<std::string>& LearningRateNames() {
-  static const std::vector<std::string> names = {"invscaling", "constant", "optimal", "adaptive"};
+const EnumNames<SgdLearningRate>& SgdLearningRateNames() {
+  static const EnumNames<SgdLearningRate> names = {{SgdLearningRate::kInvScaling, "invscaling"},
+                                                   {SgdLearningRate::kConstant, "constant"},
+                                                   {SgdLearningRate::kOptimal, "optimal"},
+                                                   {SgdLearningRate::kAdaptive, "adaptive"}};
   return names;
 }
-
-}  // namespace
 
 void SgdOptions::DeclareFields(FieldVisitor* v) {
-  v->Visit(Field("penalty", "regulariser of the weights").Choices(PenaltyNames()), &penalty);
+  VisitEnum(v, Field("penalty", "regulariser of the weights"), SgdPenaltyNames(), &penalty);
   v->Visit(Field("alpha", "regularisation strength (> 0 for learning_rate optimal)").Min(0), &alpha);
   v->Visit(Field("l1_ratio", "L1 share of elasticnet").Range(0, 1), &l1_ratio);
-  v->Visit(Field("learning_rate", "step-size schedule").Choices(LearningRateNames()),
-           &learning_rate);
+  VisitEnum(v, Field("learning_rate", "step-size schedule"), SgdLearningRateNames(),
+            &learning_rate);
   v->Visit(Field("eta0", "initial step size (> 0 unless optimal)").Min(0), &eta0);
   v->Visit(Field("power_t", "exponent of invscaling: eta = eta0 / t^power_t"), &power_t);
   v->Visit(Field("max_iter", "maximum number of epochs").Range(1, 10000000), &max_iter);
@@ -49,11 +51,12 @@ void SgdOptions::DeclareFields(FieldVisitor* v) {
 
 bool SgdOptions::IsValid(std::string* error) const {
   std::string message = ValidateObject(*this);
-  if (message.empty() && learning_rate == "optimal" && !(alpha > 0.0)) {
+  if (message.empty() && learning_rate == SgdLearningRate::kOptimal && !(alpha > 0.0)) {
     message = "learning_rate 'optimal' needs alpha > 0";
   }
-  if (message.empty() && learning_rate != "optimal" && !(eta0 > 0.0)) {
-    message = "eta0 must be > 0 for learning_rate '" + learning_rate + "'";
+  if (message.empty() && learning_rate != SgdLearningRate::kOptimal && !(eta0 > 0.0)) {
+    message = "eta0 must be > 0 for learning_rate '" +
+              EnumToName(SgdLearningRateNames(), learning_rate) + "'";
   }
   if (error != nullptr) *error = message.empty() ? "" : "sgd: " + message;
   return message.empty();
@@ -95,16 +98,18 @@ void SgdRegressor::Fit(const Eigen::MatrixXd& X, const Eigen::VectorXd& y,
   const SgdOptions& o = options_;
   const int m = static_cast<int>(X.rows());
   const Eigen::Index d = X.cols();
-  const bool shrink_l2 = o.penalty == "l2" || o.penalty == "elasticnet";
-  const bool truncate_l1 = o.penalty == "l1" || o.penalty == "elasticnet";
-  const double l1_ratio = o.penalty == "l1" ? 1.0 : (o.penalty == "elasticnet" ? o.l1_ratio : 0.0);
+  const bool shrink_l2 = o.penalty == SgdPenalty::kL2 || o.penalty == SgdPenalty::kElasticNet;
+  const bool truncate_l1 = o.penalty == SgdPenalty::kL1 || o.penalty == SgdPenalty::kElasticNet;
+  const double l1_ratio = o.penalty == SgdPenalty::kL1           ? 1.0
+                          : o.penalty == SgdPenalty::kElasticNet ? o.l1_ratio
+                                                                 : 0.0;
   constexpr double kMaxGradient = 1e12;
 
   // Bottou's "optimal" schedule: typw = sqrt(1 / sqrt(alpha)), eta0' = typw / max(1, dL/dp at
   // p = -typw, y = 1) = typw for the squared loss, and t0 = 1 / (eta0' alpha) so that the first
   // step uses eta0'.
   double optimal_t0 = 0.0;
-  if (o.learning_rate == "optimal") {
+  if (o.learning_rate == SgdLearningRate::kOptimal) {
     const double typw = std::sqrt(1.0 / std::sqrt(o.alpha));
     const double initial_eta = typw / std::max(1.0, -typw - 1.0);
     optimal_t0 = 1.0 / (initial_eta * o.alpha);
@@ -130,9 +135,9 @@ void SgdRegressor::Fit(const Eigen::MatrixXd& X, const Eigen::VectorXd& y,
     double epoch_loss = 0.0;
     for (const int i : order) {
       const double p = X.row(i).dot(coef) + b;
-      if (o.learning_rate == "optimal") {
+      if (o.learning_rate == SgdLearningRate::kOptimal) {
         eta = 1.0 / (o.alpha * (optimal_t0 + t - 1.0));
-      } else if (o.learning_rate == "invscaling") {
+      } else if (o.learning_rate == SgdLearningRate::kInvScaling) {
         eta = o.eta0 / std::pow(t, o.power_t);
       }
       const double r = p - y(i);
@@ -178,7 +183,7 @@ void SgdRegressor::Fit(const Eigen::MatrixXd& X, const Eigen::VectorXd& y,
       best_loss = std::min(best_loss, epoch_loss);
     }
     if (no_improvement >= o.n_iter_no_change) {
-      if (o.learning_rate == "adaptive" && eta > 1e-6) {
+      if (o.learning_rate == SgdLearningRate::kAdaptive && eta > 1e-6) {
         eta /= 5.0;
         no_improvement = 0;
       } else {

@@ -12,27 +12,27 @@
 
 namespace idcal {
 
-namespace {
-
-const std::vector<std::string>& KernelNames() {
-  static const std::vector<std::string> names = {"rbf", "linear", "poly", "sigmoid"};
+const EnumNames<SvrKernel>& SvrKernelNames() {
+  static const EnumNames<SvrKernel> names = {{SvrKernel::kRbf, "rbf"},
+                                             {SvrKernel::kLinear, "linear"},
+                                             {SvrKernel::kPoly, "poly"},
+                                             {SvrKernel::kSigmoid, "sigmoid"}};
   return names;
 }
 
-const std::vector<std::string>& GammaModeNames() {
-  static const std::vector<std::string> names = {"scale", "auto", "value"};
+const EnumNames<SvrGammaMode>& SvrGammaModeNames() {
+  static const EnumNames<SvrGammaMode> names = {{SvrGammaMode::kScale, "scale"},
+                                                {SvrGammaMode::kAuto, "auto"},
+                                                {SvrGammaMode::kValue, "value"}};
   return names;
 }
-
-}  // namespace
 
 void SvrOptions::DeclareFields(FieldVisitor* v) {
-  v->Visit(Field("kernel", "kernel function").Choices(KernelNames()), &kernel);
+  VisitEnum(v, Field("kernel", "kernel function"), SvrKernelNames(), &kernel);
   v->Visit(Field("C", "penalty on errors beyond epsilon").Above(0), &c);
   v->Visit(Field("epsilon", "half-width of the insensitive tube").Min(0), &epsilon);
-  v->Visit(Field("gamma_mode", "scale = 1 / (d Var(X)), auto = 1 / d, value = gamma")
-               .Choices(GammaModeNames()),
-           &gamma_mode);
+  VisitEnum(v, Field("gamma_mode", "scale = 1 / (d Var(X)), auto = 1 / d, value = gamma"),
+            SvrGammaModeNames(), &gamma_mode);
   v->Visit(Field("gamma", "kernel coefficient for gamma_mode value (given alone it implies value)")
                .Min(0),
            &gamma);
@@ -45,12 +45,12 @@ void SvrOptions::DeclareFields(FieldVisitor* v) {
 
 bool SvrOptions::IsValid(std::string* error) const {
   std::string message = ValidateObject(*this);
-  if (message.empty() && gamma_mode == "value" && !(gamma > 0.0)) {
+  if (message.empty() && gamma_mode == SvrGammaMode::kValue && !(gamma > 0.0)) {
     message = "gamma_mode 'value' needs a gamma > 0";
   }
-  if (message.empty() && gamma_mode != "value" && gamma != 0.0) {
+  if (message.empty() && gamma_mode != SvrGammaMode::kValue && gamma != 0.0) {
     message = "gamma = " + ParamValueToString(gamma) + " conflicts with gamma_mode '" +
-              gamma_mode + "' (use gamma_mode 'value')";
+              EnumToName(SvrGammaModeNames(), gamma_mode) + "' (use gamma_mode 'value')";
   }
   if (error != nullptr) *error = message.empty() ? "" : "svr: " + message;
   return message.empty();
@@ -59,7 +59,7 @@ bool SvrOptions::IsValid(std::string* error) const {
 SvrOptions SvrOptions::FromParams(const ParamMap& params) {
   SvrOptions o;
   ReadParams("learner 'svr'", params, FieldsOf(&o));
-  if (params.Has("gamma") && !params.Has("gamma_mode")) o.gamma_mode = "value";
+  if (params.Has("gamma") && !params.Has("gamma_mode")) o.gamma_mode = SvrGammaMode::kValue;
   std::string error;
   if (!o.IsValid(&error)) throw InputError("learner 'svr': " + error.substr(5));
   return o;
@@ -75,10 +75,17 @@ void SilenceLibsvm() {
   std::call_once(once, [] { svm_set_print_string_function(&DiscardLibsvmOutput); });
 }
 
-int LibsvmKernel(const std::string& kernel) {
-  if (kernel == "linear") return LINEAR;
-  if (kernel == "poly") return POLY;
-  if (kernel == "sigmoid") return SIGMOID;
+int LibsvmKernel(SvrKernel kernel) {
+  switch (kernel) {
+    case SvrKernel::kLinear:
+      return LINEAR;
+    case SvrKernel::kPoly:
+      return POLY;
+    case SvrKernel::kSigmoid:
+      return SIGMOID;
+    case SvrKernel::kRbf:
+      break;
+  }
   return RBF;
 }
 
@@ -127,8 +134,8 @@ class SvrRegressor final : public SingleOutputRegressor {
 
 double SvrRegressor::Gamma(const Eigen::MatrixXd& X) const {
   const double d = static_cast<double>(X.cols());
-  if (options_.gamma_mode == "value") return options_.gamma;
-  if (options_.gamma_mode == "auto") return 1.0 / d;
+  if (options_.gamma_mode == SvrGammaMode::kValue) return options_.gamma;
+  if (options_.gamma_mode == SvrGammaMode::kAuto) return 1.0 / d;
   // scale: 1 / (d Var(X)) over all entries, 1 for a constant X.
   const double var = (X.array() - X.mean()).square().mean();
   return var != 0.0 ? 1.0 / (d * var) : 1.0;

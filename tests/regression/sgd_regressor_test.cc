@@ -62,7 +62,7 @@ TEST(SgdTest, RecoversLinearFunctionTightlyWithSmallTolerance) {
   const LinearData data = MakeLinear(2, 300, kSlopes, -1.0, 0.0);
   SgdOptions options;
   options.tol = 1e-9;
-  options.penalty = "none";
+  options.penalty = SgdPenalty::kNone;
   auto model = NewSgdRegressor(options);
   model->Train(data.X, data.y);
   const Eigen::VectorXd fit = SlopesAndIntercept(*model, 3);
@@ -77,8 +77,8 @@ TEST(SgdTest, EverySchedulePenaltyAndAveragingFitsTheLine) {
     for (const std::string& penalty : penalties) {
       for (bool average : {false, true}) {
         SgdOptions options;
-        options.learning_rate = rate;
-        options.penalty = penalty;
+        ASSERT_TRUE(NameToEnum(SgdLearningRateNames(), rate, &options.learning_rate)) << rate;
+        ASSERT_TRUE(NameToEnum(SgdPenaltyNames(), penalty, &options.penalty)) << penalty;
         options.average = average;
         // The average starts at the zero initial model; it forgets it like 1 / t, so give it
         // a fixed 200 epochs.
@@ -97,8 +97,8 @@ TEST(SgdTest, EverySchedulePenaltyAndAveragingFitsTheLine) {
   // The optimal schedule eta = 1 / (alpha (t0 + t - 1)) starts at sqrt(1 / sqrt(alpha)); with
   // alpha = 1 (and no penalty, so no shrinkage bias) that is eta = 1 / t.
   SgdOptions options;
-  options.learning_rate = "optimal";
-  options.penalty = "none";
+  options.learning_rate = SgdLearningRate::kOptimal;
+  options.penalty = SgdPenalty::kNone;
   options.alpha = 1.0;
   auto model = NewSgdRegressor(options);
   model->Train(data.X, data.y);
@@ -109,11 +109,11 @@ TEST(SgdTest, L1PenaltyZeroesAnIrrelevantInput) {
   const LinearData data = MakeLinear(9, 200, Eigen::Vector3d(1.5, -2.0, 0.0), 0.0, 0.05);
   SgdOptions options;
   options.alpha = 0.01;
-  options.penalty = "l1";
+  options.penalty = SgdPenalty::kL1;
   auto sparse = NewSgdRegressor(options);
   sparse->Train(data.X, data.y);
   EXPECT_EQ(SlopesAndIntercept(*sparse, 3)(2), 0.0);
-  options.penalty = "l2";
+  options.penalty = SgdPenalty::kL2;
   auto dense = NewSgdRegressor(options);
   dense->Train(data.X, data.y);
   EXPECT_NE(SlopesAndIntercept(*dense, 3)(2), 0.0);
@@ -171,8 +171,8 @@ TEST(SgdTest, WeightsScaleTheGradient) {
   // step 2 e (the stopping losses scale by 2 with their threshold).
   const LinearData data = MakeLinear(6, 80, kSlopes, 0.5, 0.1);
   SgdOptions options;
-  options.penalty = "none";
-  options.learning_rate = "constant";
+  options.penalty = SgdPenalty::kNone;
+  options.learning_rate = SgdLearningRate::kConstant;
   options.eta0 = 0.005;
   auto weighted = NewSgdRegressor(options);
   weighted->Train(data.X, data.y, Eigen::VectorXd::Constant(80, 2.0));
@@ -246,8 +246,8 @@ TEST(SgdTest, DivergenceIsReported) {
   const LinearData data = MakeLinear(8, 50, kSlopes, 0.0, 0.0);
   // Steps are clipped at eta * 1e12 |x|, so only an absurd step size overflows.
   SgdOptions options;
-  options.learning_rate = "constant";
-  options.penalty = "none";
+  options.learning_rate = SgdLearningRate::kConstant;
+  options.penalty = SgdPenalty::kNone;
   options.eta0 = 1e300;
   auto model = NewSgdRegressor(options);
   EXPECT_THROW(model->Train(data.X, data.y), std::runtime_error);
@@ -257,8 +257,8 @@ TEST(SgdTest, DivergenceIsReported) {
 TEST(SgdTest, FromParamsReadsAndRejects) {
   const SgdOptions defaults = SgdOptions::FromParams(ParamMap());
   const std::vector<DescribedField> specs = DescribeObject(defaults);
-  EXPECT_EQ(defaults.penalty, "l2");
-  EXPECT_EQ(defaults.learning_rate, "invscaling");
+  EXPECT_EQ(defaults.penalty, SgdPenalty::kL2);
+  EXPECT_EQ(defaults.learning_rate, SgdLearningRate::kInvScaling);
   EXPECT_EQ(defaults.eta0, 0.01);
   EXPECT_EQ(defaults.power_t, 0.25);
   EXPECT_EQ(defaults.max_iter, 1000);
@@ -271,7 +271,7 @@ TEST(SgdTest, FromParamsReadsAndRejects) {
                                                  {"seed", 5LL},
                                                  {"average", true},
                                                  {"tol", -1LL}});
-  EXPECT_EQ(set.learning_rate, "constant");
+  EXPECT_EQ(set.learning_rate, SgdLearningRate::kConstant);
   EXPECT_EQ(set.eta0, 0.1);
   EXPECT_EQ(set.seed, 5u);
   EXPECT_TRUE(set.average);

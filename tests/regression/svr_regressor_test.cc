@@ -63,7 +63,7 @@ TEST(SvrTest, LinearKernelRecoversLinearFunction) {
   const Eigen::Vector3d a(0.8, -1.2, 0.3);
   const Eigen::VectorXd y = (X * a).array() + 0.4;
   SvrOptions options;
-  options.kernel = "linear";
+  options.kernel = SvrKernel::kLinear;
   options.c = 100.0;
   options.epsilon = 0.01;
   auto model = NewSvrRegressor(options);
@@ -105,10 +105,10 @@ TEST(SvrTest, GammaModesMatchTheirFormulas) {
   };
   const double var = (X.array() - X.mean()).square().mean();
   SvrOptions scale, value_scale, automatic, value_auto;
-  value_scale.gamma_mode = "value";
+  value_scale.gamma_mode = SvrGammaMode::kValue;
   value_scale.gamma = 1.0 / (4.0 * var);
-  automatic.gamma_mode = "auto";
-  value_auto.gamma_mode = "value";
+  automatic.gamma_mode = SvrGammaMode::kAuto;
+  value_auto.gamma_mode = SvrGammaMode::kValue;
   value_auto.gamma = 0.25;
   EXPECT_EQ(predict(scale), predict(value_scale));
   EXPECT_EQ(predict(automatic), predict(value_auto));
@@ -133,7 +133,7 @@ TEST(SvrTest, EveryKernelFitsWhatItCanRepresent) {
   std::vector<Eigen::MatrixXd> predictions;
   for (const char* kernel : {"rbf", "linear", "poly", "sigmoid"}) {
     SvrOptions options;
-    options.kernel = kernel;
+    ASSERT_TRUE(NameToEnum(SvrKernelNames(), kernel, &options.kernel)) << kernel;
     options.coef0 = 1.0;
     options.c = 10.0;
     const std::string k = kernel;
@@ -197,10 +197,10 @@ TEST(SvrTest, RejectsSampleWeights) {
 TEST(SvrTest, FromParamsReadsAndRejects) {
   const SvrOptions defaults = SvrOptions::FromParams(ParamMap());
   const std::vector<DescribedField> specs = DescribeObject(defaults);
-  EXPECT_EQ(defaults.kernel, "rbf");
+  EXPECT_EQ(defaults.kernel, SvrKernel::kRbf);
   EXPECT_EQ(defaults.c, 1.0);
   EXPECT_EQ(defaults.epsilon, 0.1);
-  EXPECT_EQ(defaults.gamma_mode, "scale");
+  EXPECT_EQ(defaults.gamma_mode, SvrGammaMode::kScale);
   EXPECT_EQ(defaults.gamma, 0.0);
   EXPECT_EQ(defaults.degree, 3);
   EXPECT_EQ(defaults.tol, 1e-3);
@@ -210,11 +210,11 @@ TEST(SvrTest, FromParamsReadsAndRejects) {
   EXPECT_EQ(specs[1].path, "C");
 
   const SvrOptions gamma_only = SvrOptions::FromParams({{"gamma", 0.5}, {"C", 10LL}});
-  EXPECT_EQ(gamma_only.gamma_mode, "value");
+  EXPECT_EQ(gamma_only.gamma_mode, SvrGammaMode::kValue);
   EXPECT_EQ(gamma_only.gamma, 0.5);
   EXPECT_EQ(gamma_only.c, 10.0);
   const SvrOptions automatic = SvrOptions::FromParams({{"gamma_mode", std::string("auto")}});
-  EXPECT_EQ(automatic.gamma_mode, "auto");
+  EXPECT_EQ(automatic.gamma_mode, SvrGammaMode::kAuto);
   const SvrOptions both =
       SvrOptions::FromParams({{"gamma_mode", std::string("value")}, {"gamma", 2LL}});
   EXPECT_EQ(both.gamma, 2.0);

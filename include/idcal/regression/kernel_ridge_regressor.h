@@ -21,9 +21,13 @@
 
 namespace idcal {
 
+enum class KernelRidgeKernel { kRbf, kLaplacian, kPolynomial, kLinear };
+// "rbf", "laplacian", "polynomial", "linear".
+const EnumNames<KernelRidgeKernel>& KernelRidgeKernelNames();
+
 struct KernelRidgeOptions {
-  double alpha = 1.0;           // ridge strength (> 0)
-  std::string kernel = "rbf";   // rbf, laplacian, polynomial, linear
+  double alpha = 1.0;  // ridge strength (> 0)
+  KernelRidgeKernel kernel = KernelRidgeKernel::kRbf;
   double gamma = 0.0;           // 0 = 1 / d
   int degree = 3;               // polynomial
   double coef0 = 1.0;           // polynomial

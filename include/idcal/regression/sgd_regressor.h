@@ -44,15 +44,22 @@
 
 namespace idcal {
 
+enum class SgdPenalty { kL2, kL1, kElasticNet, kNone };
+// "l2", "l1", "elasticnet", "none".
+const EnumNames<SgdPenalty>& SgdPenaltyNames();
+enum class SgdLearningRate { kInvScaling, kConstant, kOptimal, kAdaptive };
+// "invscaling", "constant", "optimal", "adaptive".
+const EnumNames<SgdLearningRate>& SgdLearningRateNames();
+
 struct SgdOptions {
   // Regulariser: "l2" | "l1" | "elasticnet" | "none".
-  std::string penalty = "l2";
+  SgdPenalty penalty = SgdPenalty::kL2;
   // Regularisation strength (also sets the "optimal" schedule; must be > 0 there).
   double alpha = 1e-4;
   // Share of L1 in the elasticnet penalty, in [0, 1].
   double l1_ratio = 0.15;
   // Step-size schedule: "invscaling" | "constant" | "optimal" | "adaptive".
-  std::string learning_rate = "invscaling";
+  SgdLearningRate learning_rate = SgdLearningRate::kInvScaling;
   // Initial step size (> 0; unused by "optimal").
   double eta0 = 0.01;
   // Exponent of the invscaling schedule eta0 / t^power_t.

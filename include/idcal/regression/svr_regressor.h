@@ -32,15 +32,22 @@
 
 namespace idcal {
 
+enum class SvrKernel { kRbf, kLinear, kPoly, kSigmoid };
+// "rbf", "linear", "poly", "sigmoid".
+const EnumNames<SvrKernel>& SvrKernelNames();
+enum class SvrGammaMode { kScale, kAuto, kValue };
+// "scale", "auto", "value".
+const EnumNames<SvrGammaMode>& SvrGammaModeNames();
+
 struct SvrOptions {
   // Kernel: "rbf" | "linear" | "poly" | "sigmoid".
-  std::string kernel = "rbf";
+  SvrKernel kernel = SvrKernel::kRbf;
   // Penalty C on the errors beyond epsilon (> 0); key "C".
   double c = 1.0;
   // Half-width of the insensitive tube (>= 0), in target units.
   double epsilon = 0.1;
   // How gamma is chosen: "scale" | "auto" | "value" (see above).
-  std::string gamma_mode = "scale";
+  SvrGammaMode gamma_mode = SvrGammaMode::kScale;
   // Kernel coefficient for gamma_mode "value" (> 0); must stay 0 for the other modes.
   double gamma = 0.0;
   // Degree of the poly kernel (>= 0).
