@@ -64,19 +64,10 @@ int RunCalibrate(const std::vector<std::string>& input, std::ostream& out) {
                                  "(repeatable)", ""})
       .Add({"out", "DIR", "new output directory (written atomically)", "", true})
       .Add({"force", "", "replace DIR if it exists and is not empty", ""});
-  std::vector<std::string> args = input;
-  const ConfigArguments positional = TakeConfigArguments(&args);
-  if (!positional.config_path.empty()) {
-    throw InputError("idcal calibrate: unexpected argument '" + positional.config_path +
-                     "' (see --help)");
-  }
-  flags.Parse(args);
-  if (flags.HelpRequested()) {
-    out << flags.Help();
-    return kExitOk;
-  }
+  std::vector<ConfigOverride> sets;
+  if (!ParseCommandLine(input, &flags, &sets, out)) return kExitOk;
   std::vector<ConfigOverride> overrides = CalibrateFlags().Overrides(flags);
-  for (const ConfigOverride& o : positional.overrides) overrides.push_back(o);
+  for (const ConfigOverride& o : sets) overrides.push_back(o);
   const ExperimentConfig config = ParseExperimentConfig("", "idcal calibrate", overrides);
   const PipelineConfig pipeline = config.Pipeline(0, -1);
   if (pipeline.calibration.IsNominal()) {

@@ -198,17 +198,9 @@ int RunPredict(const std::vector<std::string>& args, std::ostream& out) {
   flags.Add({"set", "KEY=VALUE", "set any other key (extrapolation.*)", ""})
       .Add({"out", "FILE", "output CSV", "", true})
       .Add({"force", "", "replace FILE", ""});
-  std::vector<std::string> rest = args;
-  const ConfigArguments positional = TakeConfigArguments(&rest);
-  if (!positional.config_path.empty()) {
-    throw InputError("idcal predict: unexpected argument '" + positional.config_path + "'");
-  }
-  flags.Parse(rest);
-  if (flags.HelpRequested()) {
-    out << flags.Help();
-    return kExitOk;
-  }
-  const UseOptions options = ReadUseOptions(flags, positional.overrides, false);
+  std::vector<ConfigOverride> sets;
+  if (!ParseCommandLine(args, &flags, &sets, out)) return kExitOk;
+  const UseOptions options = ReadUseOptions(flags, sets, false);
   const CompensationModel model = CompensationModel::Load(options.model);
   const ExtrapolationOptions& extrapolation = options.extrapolation;
   const PoseFrame frame = options.frame;
@@ -251,17 +243,9 @@ int RunCompensate(const std::vector<std::string>& args, std::ostream& out) {
   flags.Add({"set", "KEY=VALUE", "set any other key (compensate.*, extrapolation.*)", ""})
       .Add({"out", "FILE", "output CSV", "", true})
       .Add({"force", "", "replace FILE", ""});
-  std::vector<std::string> rest = args;
-  const ConfigArguments positional = TakeConfigArguments(&rest);
-  if (!positional.config_path.empty()) {
-    throw InputError("idcal compensate: unexpected argument '" + positional.config_path + "'");
-  }
-  flags.Parse(rest);
-  if (flags.HelpRequested()) {
-    out << flags.Help();
-    return kExitOk;
-  }
-  const UseOptions use = ReadUseOptions(flags, positional.overrides, true);
+  std::vector<ConfigOverride> sets;
+  if (!ParseCommandLine(args, &flags, &sets, out)) return kExitOk;
+  const UseOptions use = ReadUseOptions(flags, sets, true);
   const CompensationModel model = CompensationModel::Load(use.model);
   const ExtrapolationOptions& extrapolation = use.extrapolation;
   const NumericColumns targets = ReadNumericColumns(use.targets, {"x", "y", "z"});

@@ -30,6 +30,23 @@ ConfigArguments TakeConfigArguments(std::vector<std::string>* args) {
   return out;
 }
 
+bool ParseCommandLine(const std::vector<std::string>& args, FlagSet* flags,
+                      std::vector<ConfigOverride>* sets, std::ostream& out) {
+  std::vector<std::string> rest = args;
+  const ConfigArguments positional = TakeConfigArguments(&rest);
+  if (!positional.config_path.empty()) {
+    throw InputError("idcal " + flags->command() + ": unexpected argument '" +
+                     positional.config_path + "' (see --help)");
+  }
+  flags->Parse(rest);
+  if (flags->HelpRequested()) {
+    out << flags->Help();
+    return false;
+  }
+  *sets = positional.overrides;
+  return true;
+}
+
 int RunRun(const std::vector<std::string>& input, std::ostream& out) {
   FlagSet flags("run",
                 "Runs a YAML experiment: geometric calibration, ID-DE, learners with and without\n"

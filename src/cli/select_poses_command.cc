@@ -118,22 +118,14 @@ int RunSelectPoses(const std::vector<std::string>& args, std::ostream& out) {
                                  "model (calibration.*), e.g. calibration.terms=[...]", ""})
       .Add({"out", "FILE", "output CSV of the chosen poses", "", true})
       .Add({"force", "", "replace FILE", ""});
-  std::vector<std::string> input = args;
-  const ConfigArguments positional = TakeConfigArguments(&input);
-  if (!positional.config_path.empty()) {
-    throw InputError("idcal select-poses: unexpected argument '" + positional.config_path + "'");
-  }
-  flags.Parse(input);
-  if (flags.HelpRequested()) {
-    out << flags.Help();
-    return kExitOk;
-  }
+  std::vector<ConfigOverride> sets;
+  if (!ParseCommandLine(args, &flags, &sets, out)) return kExitOk;
   const auto t0 = std::chrono::steady_clock::now();
   // The flags and --set: calibration.* keys configure the model as in an experiment (robot files
   // read, names checked); the others are the command's own.
   std::vector<ConfigOverride> model_keys, own_keys;
   std::vector<ConfigOverride> given = SelectPosesFlags().Overrides(flags);
-  for (const ConfigOverride& o : positional.overrides) given.push_back(o);
+  for (const ConfigOverride& o : sets) given.push_back(o);
   for (const ConfigOverride& o : given) {
     (o.path.rfind("calibration.", 0) == 0 ? model_keys : own_keys).push_back(o);
   }

@@ -14,24 +14,15 @@
 #include "idcal/data/split.h"
 #include "idcal/kinematics/model_factory.h"
 #include "idcal/kinematics/synthetic_robot.h"
+#include "pipeline_fixtures.h"
 #include "idcal/pipeline/learner_stage.h"
 
 namespace idcal {
 namespace {
 
-PoseDataset Ur10Data() {
-  return ReadPoseCsv(std::string(IDCAL_SOURCE_DIR) + "/data/ur10/ur10_laser_tracker.csv");
-}
+PoseDataset Ur10Data() { return testing_util::Ur10Poses(); }
 
-PipelineConfig FastConfig() {
-  PipelineConfig config;
-  config.calibration.model = "mdh";
-  config.calibration.calibrator.compute_covariance = false;
-  config.learner.name = "gbdt";
-  config.learner.params = {{"n_estimators", 20LL}};
-  config.diffusion.options.samples = 30;
-  return config;
-}
+PipelineConfig FastConfig() { return testing_util::FastPipelineConfig(); }
 
 ValueLists Grid(const std::vector<std::pair<std::string, std::vector<ParamValue>>>& axes) {
   ValueLists grid;

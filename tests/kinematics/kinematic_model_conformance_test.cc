@@ -135,6 +135,16 @@ TEST_P(ModelConformance, Ur10PresetStaysWithinTheRoundingOfTheDataSet) {
   EXPECT_LT((nominal - *data.nominal).cwiseAbs().maxCoeff(), 0.005);
 }
 
+// d Position / d params(k) by central differences (step 1e-6, relative above 1).
+Eigen::Vector3d CentralDifference(const KinematicModel& model, const Eigen::VectorXd& params,
+                                  const Eigen::VectorXd& q, int k) {
+  const double h = 1e-6 * std::max(1.0, std::abs(params(k)));
+  Eigen::VectorXd plus = params, minus = params;
+  plus(k) += h;
+  minus(k) -= h;
+  return (model.Position(plus, q) - model.Position(minus, q)) / (2 * h);
+}
+
 TEST_P(ModelConformance, AnalyticJacobianMatchesCentralDifferencesAndAutodiff) {
   const PoseDataset data = Ur10Data();
   const auto model = Make(Ur10Geometry());
@@ -150,11 +160,7 @@ TEST_P(ModelConformance, AnalyticJacobianMatchesCentralDifferencesAndAutodiff) {
       ASSERT_EQ(J.cols(), model->NumParameters());
       EXPECT_LT((J - model->AutoDiffPositionJacobian(params, q)).cwiseAbs().maxCoeff(), 1e-9);
       for (int k = 0; k < model->NumParameters(); ++k) {
-        const double h = 1e-6 * std::max(1.0, std::abs(params(k)));
-        Eigen::VectorXd plus = params, minus = params;
-        plus(k) += h;
-        minus(k) -= h;
-        const Eigen::Vector3d fd = (model->Position(plus, q) - model->Position(minus, q)) / (2 * h);
+        const Eigen::Vector3d fd = CentralDifference(*model, params, q, k);
         for (int c = 0; c < 3; ++c) {
           EXPECT_NEAR(J(c, k), fd(c), 1e-5 * (1.0 + std::abs(fd(c))))
               << model->Parameters()[k].name << " coordinate " << c << " pose " << pose;
@@ -199,11 +205,7 @@ TEST_P(ModelConformance, JetAndDoubleEvaluationsAgree) {
       ASSERT_EQ(analytic.rows(), 3);
       ASSERT_EQ(analytic.cols(), n);
       for (int k = 0; k < n; ++k) {
-        const double h = 1e-6 * std::max(1.0, std::abs(params(k)));
-        Eigen::VectorXd plus = params, minus = params;
-        plus(k) += h;
-        minus(k) -= h;
-        const Eigen::Vector3d fd = (model->Position(plus, q) - model->Position(minus, q)) / (2 * h);
+        const Eigen::Vector3d fd = CentralDifference(*model, params, q, k);
         for (int c = 0; c < 3; ++c) {
           const double jet = jac[c * n + k];
           EXPECT_NEAR(jet, analytic(c, k), 1e-9 * (1.0 + std::abs(analytic(c, k))))

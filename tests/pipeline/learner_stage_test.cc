@@ -3,25 +3,18 @@
 #include <gtest/gtest.h>
 
 #include "idcal/core/error.h"
-#include "idcal/data/csv_reader.h"
 #include "idcal/data/split.h"
 #include "idcal/evaluation/protocol.h"
 #include "idcal/pipeline/fitted_pipeline.h"
+#include "pipeline_fixtures.h"
 
 namespace idcal {
 namespace {
 
-PoseDataset Ur10Data() {
-  return ReadPoseCsv(std::string(IDCAL_SOURCE_DIR) + "/data/ur10/ur10_laser_tracker.csv");
-}
+PoseDataset Ur10Data() { return testing_util::Ur10Poses(); }
 
 PipelineConfig FastConfig() {
-  PipelineConfig config;
-  config.calibration.model = "mdh";
-  config.calibration.calibrator.compute_covariance = false;
-  config.learner.name = "gbdt";
-  config.learner.params = {{"n_estimators", 20LL}};
-  config.diffusion.options.samples = 30;
+  PipelineConfig config = testing_util::FastPipelineConfig();
   config.seed = 3;
   return config;
 }

@@ -49,6 +49,12 @@ struct ConfigArguments {
 };
 ConfigArguments TakeConfigArguments(std::vector<std::string>* args);
 
+// The command line of a command that takes flags and --set KEY=VALUE but no config file: the
+// --set pairs into *sets, the rest parsed by `flags`. False when --help was asked (the help is
+// then written to `out`). Throws InputError on a positional argument or a bad flag.
+bool ParseCommandLine(const std::vector<std::string>& args, FlagSet* flags,
+                      std::vector<ConfigOverride>* sets, std::ostream& out);
+
 }  // namespace cli
 }  // namespace idcal
 

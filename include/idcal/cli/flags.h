@@ -36,6 +36,7 @@ class FlagSet {
   void Parse(const std::vector<std::string>& args);
 
   bool HelpRequested() const { return help_; }
+  const std::string& command() const { return command_; }
   bool Has(const std::string& name) const;
   // The value given, or the declared default.
   std::string Get(const std::string& name) const;
