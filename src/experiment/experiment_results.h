@@ -27,6 +27,7 @@ struct ModelResult {
   JsonValue identifiability;        // of `full`, with the parameter names
   JsonValue registration;           // of the full fit (null without one)
   std::vector<std::string> warnings;  // of the full fit
+  JsonValue fit_summary;            // GeometricFit::ToJson of the full fit (null when nominal)
   ErrorStats nominal_all;           // the model's nominal parameters on those rows
   ErrorStats in_sample;             // the calibrated model on those rows
   std::vector<ErrorStats> nominal;  // per split: the uncompensated robot on the test rows

@@ -370,6 +370,12 @@ void WriteResultFiles(const ExperimentResults& results, RunDirectory* run) {
     }
   }
   if (tuning_log.Size() > 0) run->WriteFile("tuning_log.json", tuning_log.Dump() + "\n");
+  // Per model, the calibration on every training row as `idcal calibrate` reports it.
+  for (const ModelResult& m : results.models) {
+    if (!m.fit_summary.IsNull()) {
+      run->WriteFile("calibrations/" + m.model + ".json", m.fit_summary.Dump() + "\n");
+    }
+  }
   run->WriteFile("metrics.json", MetricsJson(results).Dump() + "\n");
 }
 

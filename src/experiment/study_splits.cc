@@ -2,6 +2,7 @@
 // repeats, k-fold, leave-one-out or the hold-out of data.test); and what the other studies share
 // of it (SplitPipeline, EvaluateSplits, CheckDiffusionSamples).
 #include <algorithm>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -88,6 +89,17 @@ ModelResult EvaluateModel(const ExperimentConfig& config, int m, const StudyInpu
   if (full.registration() != nullptr) r.registration = full.registration()->ToJson();
   r.warnings = full.warnings();
   r.outliers = full.outliers();
+  if (full.calibration() != nullptr) {
+    // The summary `idcal calibrate` writes, of the fit on every training row (with the held-out
+    // poses of data.test as its test part).
+    std::unique_ptr<PoseDataset> test;
+    if (in.protocol_kind == "holdout") {
+      std::vector<int> rows;
+      for (int i = in.num_train; i < in.data.NumPoses(); ++i) rows.push_back(i);
+      test = std::make_unique<PoseDataset>(in.data.Subset(rows));
+    }
+    r.fit_summary = full.ToJson(train, test.get());
+  }
   if (!r.outliers.empty()) {
     r.warnings.push_back(std::to_string(r.outliers.size()) + " outlier pose(s) on all training "
                          "poses: " + OutliersText(r.outliers));

@@ -340,6 +340,34 @@ TEST_F(CliTest, CompareIsACalibrationOnlyConfig) {
   EXPECT_FALSE(fs::exists(a / "predictions.csv"));
 }
 
+// The fit of a run on every training row is reported as `idcal calibrate` reports its fit on the
+// same poses: calibrations/<model>.json is calibrate's metrics.json (GeometricFit::ToJson of the
+// same fit), timings aside.
+TEST_F(CliTest, ARunsCalibrationSummaryIsCalibratesMetrics) {
+  const fs::path config = dir_ / "calibration.yaml";
+  std::ofstream(config) << "data: {train: " << kData << "}\nsplit: {train_size: 42, repeats: 2}\n"
+                        << "calibration: {model: [dh, mcpc]}\nlearners: []\n"
+                        << "outputs: {figures: false}\n";
+  ASSERT_EQ(Run({"run", config.string(), "--out", (dir_ / "run").string(), "--quiet"}), 0)
+      << err_.str();
+  const auto without_times = [](const std::string& text) {
+    std::istringstream in(text);
+    std::string line, out;
+    while (std::getline(in, line)) {
+      if (line.find("seconds\"") == std::string::npos) out += line + "\n";
+    }
+    return out;
+  };
+  for (const char* model : {"dh", "mcpc"}) {
+    const fs::path alone = dir_ / (std::string("alone_") + model);
+    ASSERT_EQ(Run({"calibrate", "--train", kData, "--model", model, "--out", alone.string()}), 0)
+        << err_.str();
+    const std::string summary = Slurp(dir_ / "run" / "calibrations" / (std::string(model) + ".json"));
+    EXPECT_NE(summary.find("\"identifiability\""), std::string::npos) << summary;
+    EXPECT_EQ(without_times(summary), without_times(Slurp(alone / "metrics.json"))) << model;
+  }
+}
+
 TEST_F(CliTest, CalibrateFlagsAreConfigKeys) {
   // --set reaches every calibration key; a flag and its key are one declaration.
   ASSERT_EQ(Run({"calibrate", "--train", kData, "--model", "mcpc", "--max-iterations", "3",

@@ -11,6 +11,8 @@
 //                         difference, splits won, Wilcoxon p)
 //   per_split.csv         every metric of every variant on every split
 //   tuning_log.json       every evaluation of every split's inner tuning (tuned runs)
+//   calibrations/M.json   per calibrated model M, its fit on every training row as `idcal
+//                         calibrate` reports it (GeometricFit::ToJson; data.test as its test part)
 //   predictions.csv       id, split, learner, variant, predicted residual, compensated and
 //                         measured position of every test pose
 //   tables/               Markdown, CSV and LaTeX tables;  figures/  PNG figures (gnuplot)
