@@ -45,11 +45,18 @@ struct ModelResult {
   std::vector<ErrorStats> non_nested_held_out;
 };
 
+// How a run trains a learner: without ID-DE, with ID-DE, tuned on inner CV, or the leaky
+// ablation (ID-DE and geometry on every pose before the split).
+enum class Variant { kNone, kIdde, kTuned, kLeaky };
+// "none", "idde", "tuned", "leaky": the names in metrics.json, per_split.csv, predictions.csv.
+const EnumNames<Variant>& VariantNames();
+const std::string& VariantName(Variant variant);
+
 // One learner under one variant of the pipeline, on one model.
 struct VariantResult {
   std::string model;
   std::string learner;
-  std::string variant;  // "none" | "idde" | "tuned" | "leaky"
+  Variant variant = Variant::kNone;
   bool diffusion = false;
   ProtocolResult result;
 };
@@ -96,7 +103,7 @@ struct ExperimentResults {
 
 // The first result with this model, learner and variant, or null.
 const VariantResult* FindVariant(const ExperimentResults& results, const std::string& model,
-                                 const std::string& learner, const std::string& variant);
+                                 const std::string& learner, Variant variant);
 
 // How often the splits' term selections chose each (terms, prior weight), ordered by
 // "terms | prior w" (terms as TermsLabel); and each split's inner-CV error of its choice.

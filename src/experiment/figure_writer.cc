@@ -13,14 +13,14 @@ namespace {
 
 const VariantResult* MainVariant(const ExperimentResults& results) {
   for (const VariantResult& v : results.variants) {
-    if (v.variant == "idde") return &v;
+    if (v.variant == Variant::kIdde) return &v;
   }
   return &results.variants.front();
 }
 
 // The variant whose label (learner, or model and learner) is `label`.
 const VariantResult* Find(const ExperimentResults& results, const std::string& label,
-                          const std::string& variant) {
+                          Variant variant) {
   for (const VariantResult& v : results.variants) {
     if (results.Label(v) == label && v.variant == variant) return &v;
   }
@@ -31,17 +31,17 @@ const VariantResult* Find(const ExperimentResults& results, const std::string& l
 Figure LearnerBars(const ExperimentResults& results, const std::string& name,
                    const std::string& metric, const std::string& y_label) {
   BarChart chart;
-  std::vector<std::string> variants;
+  std::vector<Variant> variants;
   for (const VariantResult& v : results.variants) {
-    if (v.variant == "leaky") continue;
+    if (v.variant == Variant::kLeaky) continue;
     bool known = false;
     for (const std::string& c : chart.categories) known |= c == results.Label(v);
     if (!known) chart.categories.push_back(results.Label(v));
     bool seen = false;
-    for (const std::string& s : variants) seen |= s == v.variant;
+    for (Variant s : variants) seen |= s == v.variant;
     if (!seen) variants.push_back(v.variant);
   }
-  for (const std::string& variant : variants) {
+  for (Variant variant : variants) {
     // A bar series needs a value for every learner (tuning may cover only some of them).
     bool complete = true;
     for (const std::string& learner : chart.categories) {
@@ -49,7 +49,9 @@ Figure LearnerBars(const ExperimentResults& results, const std::string& name,
     }
     if (!complete) continue;
     BarSeries series;
-    series.label = variant == "none" ? "no diffusion" : variant == "idde" ? "ID-DE" : "tuned";
+    series.label = variant == Variant::kNone   ? "no diffusion"
+                   : variant == Variant::kIdde ? "ID-DE"
+                                               : "tuned";
     for (const std::string& learner : chart.categories) {
       const MeanStd s = Summarize(Find(results, learner, variant)->result.Values(metric));
       series.values.push_back(s.mean);
@@ -126,7 +128,8 @@ Figure PredictedVsMeasured(const VariantResult& v) {
   }
   Figure fig;
   fig.name = "fig6_predicted_vs_measured";
-  fig.title = v.model + " + " + v.learner + " (" + (v.variant == "idde" ? std::string("ID-DE") : v.variant) +
+  fig.title = v.model + " + " + v.learner + " (" +
+              (v.variant == Variant::kIdde ? std::string("ID-DE") : VariantName(v.variant)) +
               "): predicted vs measured residuals, test poses of every split";
   fig.x_label = "measured residual [mm]";
   fig.y_label = "predicted residual [mm]";
@@ -228,7 +231,7 @@ Figure LearningCurveFigure(const ExperimentResults& results) {
     for (size_t v = 0; v < points.front()->variants.size(); ++v) {
       LineSeries line;
       line.label = prefix + results.Label(points.front()->variants[v]) + " " +
-                   points.front()->variants[v].variant;
+                   VariantName(points.front()->variants[v].variant);
       line.colour = colour++;
       line.dash = several ? static_cast<int>(r) + 1 : 0;
       for (const LearningCurvePoint* p : points) {

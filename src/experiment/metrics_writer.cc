@@ -158,11 +158,11 @@ JsonValue MetricsJson(const ExperimentResults& results) {
     JsonValue entry = JsonValue::Object();
     entry.Set("name", v.learner);
     entry.Set("model", v.model);
-    entry.Set("variant", v.variant);
+    entry.Set("variant", VariantName(v.variant));
     entry.Set("diffusion", v.diffusion);
-    entry.Set("tuned", v.variant == "tuned");
-    entry.Set("leaky", v.variant == "leaky");
-    if (v.variant == "leaky") {
+    entry.Set("tuned", v.variant == Variant::kTuned);
+    entry.Set("leaky", v.variant == Variant::kLeaky);
+    if (v.variant == Variant::kLeaky) {
       entry.Set("warning", "LEAKY ABLATION: ID-DE ran on all poses before the split; test poses "
                            "leaked into training. Not a valid accuracy estimate.");
     }
@@ -172,7 +172,7 @@ JsonValue MetricsJson(const ExperimentResults& results) {
                                                 {"r2", "residual_r2"}}));
     entry.Set("residual", residual);
     entry.Set("compensated", SplitStatsJson(StageStats(v.result, &SplitOutcome::compensated)));
-    if (v.variant == "tuned") {
+    if (v.variant == Variant::kTuned) {
       JsonValue chosen = JsonValue::Array();
       for (const SplitOutcome& s : v.result.splits) chosen.Push(ParamsJson(s.tuned));
       entry.Set("tuned_params", chosen);
@@ -214,7 +214,7 @@ JsonValue MetricsJson(const ExperimentResults& results) {
       entry.Set("geometric", geometric);
       JsonValue compensated = JsonValue::Object();
       for (const VariantResult& v : point.variants) {
-        compensated.Set(results.Label(v) + " " + v.variant,
+        compensated.Set(results.Label(v) + " " + VariantName(v.variant),
                         SplitStatsJson(StageStats(v.result, &SplitOutcome::compensated)));
       }
       entry.Set("compensated", compensated);
@@ -225,16 +225,16 @@ JsonValue MetricsJson(const ExperimentResults& results) {
   // Paired comparisons over the same splits (lower is better; R^2 enters as -R^2).
   JsonValue comparisons = JsonValue::Array();
   for (const VariantResult& v : results.variants) {
-    for (const char* other : {"none", "idde"}) {
-      if (v.variant == other || v.variant == "leaky" || v.variant == "none") continue;
-      if (std::string(other) == "idde" && v.variant != "tuned") continue;
+    for (Variant other : {Variant::kNone, Variant::kIdde}) {
+      if (v.variant == other || v.variant == Variant::kLeaky || v.variant == Variant::kNone) continue;
+      if (other == Variant::kIdde && v.variant != Variant::kTuned) continue;
       const VariantResult* b = FindVariant(results, v.model, v.learner, other);
       if (b == nullptr) continue;
       JsonValue c = JsonValue::Object();
       c.Set("learner", v.learner);
       c.Set("model", v.model);
-      c.Set("a", v.variant);
-      c.Set("b", other);
+      c.Set("a", VariantName(v.variant));
+      c.Set("b", VariantName(other));
       for (const char* metric : {"residual_mse", "residual_r2", "compensated_mean_mm"}) {
         c.Set(metric, ToJson(CompareProtocols(v.result, b->result, metric)));
       }
@@ -294,7 +294,7 @@ std::string PerSplitCsv(const ExperimentResults& results) {
     std::vector<std::vector<double>> columns;
     for (const std::string& m : MetricNames()) columns.push_back(v.result.Values(m));
     for (size_t s = 0; s < v.result.splits.size(); ++s) {
-      csv << v.model << "," << v.learner << "," << v.variant << "," << s;
+      csv << v.model << "," << v.learner << "," << VariantName(v.variant) << "," << s;
       for (const auto& column : columns) {
         std::snprintf(buffer, sizeof(buffer), ",%.10g", column[s]);
         csv << buffer;
@@ -318,7 +318,7 @@ std::string PredictionsCsv(const ExperimentResults& results) {
         std::snprintf(buffer, sizeof(buffer),
                       "%lld,%d,%s,%s,%s,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g\n",
                       s.test_ids[i], s.index, v.model.c_str(), v.learner.c_str(),
-                      v.variant.c_str(), r(i, 0), r(i, 1), r(i, 2), c(i, 0), c(i, 1), c(i, 2),
+                      VariantName(v.variant).c_str(), r(i, 0), r(i, 1), r(i, 2), c(i, 0), c(i, 1), c(i, 2),
                       s.measured(i, 0), s.measured(i, 1), s.measured(i, 2));
         csv << buffer;
       }
@@ -360,7 +360,7 @@ void WriteResultFiles(const ExperimentResults& results, RunDirectory* run) {
   if (!results.variants.empty()) run->WriteFile("predictions.csv", PredictionsCsv(results));
   JsonValue tuning_log = JsonValue::Array();
   for (const VariantResult& v : results.variants) {
-    if (v.variant != "tuned") continue;
+    if (v.variant != Variant::kTuned) continue;
     for (const SplitOutcome& s : v.result.splits) {
       JsonValue entry = ToJson(s.tuning);
       entry.Set("learner", v.learner);

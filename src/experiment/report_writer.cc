@@ -15,11 +15,17 @@ namespace idcal {
 namespace internal {
 namespace {
 
-const char* VariantLabel(const std::string& variant) {
-  if (variant == "none") return "no diffusion";
-  if (variant == "idde") return "ID-DE";
-  if (variant == "tuned") return "tuned";
-  if (variant == "leaky") return "LEAKY ID-DE (ablation)";
+const char* VariantLabel(Variant variant) {
+  switch (variant) {
+    case Variant::kNone:
+      return "no diffusion";
+    case Variant::kIdde:
+      return "ID-DE";
+    case Variant::kTuned:
+      return "tuned";
+    case Variant::kLeaky:
+      return "LEAKY ID-DE (ablation)";
+  }
   return "?";
 }
 
@@ -68,7 +74,7 @@ std::string SettingsLabel(const AblationResult& cell) {
   return out;
 }
 
-const VariantResult* FirstVariant(const ExperimentResults& results, const std::string& variant) {
+const VariantResult* FirstVariant(const ExperimentResults& results, Variant variant) {
   for (const VariantResult& v : results.variants) {
     if (v.variant == variant) return &v;
   }
@@ -87,7 +93,7 @@ ResultTable LearnersTable(const ExperimentResults& results) {
   table.AddNumberColumn("compensated mean", "mm", BestMode::kMin);
   table.AddNumberColumn("compensated max", "mm", BestMode::kMin);
   for (const VariantResult& v : results.variants) {
-    if (v.variant == "leaky") continue;  // never ranked with the honest results
+    if (v.variant == Variant::kLeaky) continue;  // never ranked with the honest results
     table.AddRow({TableCell::Text(results.Label(v)), TableCell::Text(VariantLabel(v.variant)),
                   Stat(v.result, "residual_mae", 3), Stat(v.result, "residual_mse", 3),
                   Stat(v.result, "residual_r2", 3), Stat(v.result, "compensated_mean_mm", 3),
@@ -115,8 +121,8 @@ ResultTable LeakyTable(const ExperimentResults& results) {
   table.AddNumberColumn("leak-free compensated mean", "mm");
   table.AddNumberColumn("LEAKY compensated mean", "mm");
   for (const VariantResult& v : results.variants) {
-    if (v.variant != "leaky") continue;
-    const VariantResult* honest = FindVariant(results, v.model, v.learner, "idde");
+    if (v.variant != Variant::kLeaky) continue;
+    const VariantResult* honest = FindVariant(results, v.model, v.learner, Variant::kIdde);
     if (honest == nullptr) continue;
     table.AddRow({TableCell::Text(results.Label(v)), Stat(honest->result, "residual_r2", 3),
                   Stat(v.result, "residual_r2", 3), Stat(honest->result, "compensated_mean_mm", 3),
@@ -136,8 +142,8 @@ ResultTable EffectTable(const ExperimentResults& results) {
   table.AddNumberColumn("splits won (MSE)");
   table.AddNumberColumn("p (MSE)");
   for (const VariantResult& v : results.variants) {
-    if (v.variant != "idde") continue;
-    const VariantResult* none = FindVariant(results, v.model, v.learner, "none");
+    if (v.variant != Variant::kIdde) continue;
+    const VariantResult* none = FindVariant(results, v.model, v.learner, Variant::kNone);
     if (none == nullptr) continue;
     const double mse = Summarize(v.result.Values("residual_mse")).mean;
     const double mse0 = Summarize(none->result.Values("residual_mse")).mean;
@@ -368,7 +374,7 @@ ResultTable LearningCurveTable(const ExperimentResults& results, bool max) {
     table.AddNumberColumn(m.model + " geometric", "mm", BestMode::kMin);
   }
   for (const VariantResult& v : first.variants) {
-    table.AddNumberColumn(results.Label(v) + " " + v.variant, "mm", BestMode::kMin);
+    table.AddNumberColumn(results.Label(v) + " " + VariantName(v.variant), "mm", BestMode::kMin);
   }
   const auto cell = [](const std::vector<double>& values) { return MeanStdCell(values); };
   const auto pick = [max](const ErrorStats& e) { return max ? e.max_mm : e.mean_mm; };
@@ -467,10 +473,10 @@ std::string WriteSplitsTables(const ExperimentResults& results, RunDirectory* ru
     const ResultTable learners = LearnersTable(results);
     WriteTable(learners, run);
     bool leaky = false;
-    for (const VariantResult& v : results.variants) leaky |= v.variant == "leaky";
+    for (const VariantResult& v : results.variants) leaky |= v.variant == Variant::kLeaky;
     if (leaky) WriteTable(LeakyTable(results), run);
-    if (FirstVariant(results, "idde") != nullptr) WriteTable(EffectTable(results), run);
-    const VariantResult* main = FirstVariant(results, "idde");
+    if (FirstVariant(results, Variant::kIdde) != nullptr) WriteTable(EffectTable(results), run);
+    const VariantResult* main = FirstVariant(results, Variant::kIdde);
     if (main == nullptr) main = &results.variants.front();
     WriteTable(PerAxisTable(results, *main), run);
     summary = learners.ToMarkdown();

@@ -53,8 +53,18 @@ std::vector<double> SelectionInnerCv(const ModelResult& m) {
   return out;
 }
 
+const EnumNames<Variant>& VariantNames() {
+  static const EnumNames<Variant> names = {{Variant::kNone, "none"},
+                                           {Variant::kIdde, "idde"},
+                                           {Variant::kTuned, "tuned"},
+                                           {Variant::kLeaky, "leaky"}};
+  return names;
+}
+
+const std::string& VariantName(Variant variant) { return EnumToName(VariantNames(), variant); }
+
 const VariantResult* FindVariant(const ExperimentResults& results, const std::string& model,
-                                 const std::string& learner, const std::string& variant) {
+                                 const std::string& learner, Variant variant) {
   for (const VariantResult& v : results.variants) {
     if (v.model == model && v.learner == learner && v.variant == variant) return &v;
   }
@@ -165,7 +175,7 @@ void CheckFiniteResults(const ExperimentResults& results) {
   }
   for (const VariantResult& v : results.variants) {
     for (const SplitOutcome& s : v.result.splits) {
-      check(s.compensated, v.model + " " + v.learner + " " + v.variant +
+      check(s.compensated, v.model + " " + v.learner + " " + internal::VariantName(v.variant) +
                                " compensated error of split " + std::to_string(s.index));
     }
   }

@@ -134,16 +134,16 @@ void EvaluateLearners(const ExperimentConfig& config, int m, const StudyInputs& 
     PipelineConfig none = p;
     none.diffusion.enabled = false;
     results->variants.push_back(
-        {model, p.learner.name, "none", false, RunProtocol(in.data, in.splits, none, protocol)});
+        {model, p.learner.name, Variant::kNone, false, RunProtocol(in.data, in.splits, none, protocol)});
     if (p.diffusion.enabled) {
       results->variants.push_back(
-          {model, p.learner.name, "idde", true, RunProtocol(in.data, in.splits, p, protocol)});
+          {model, p.learner.name, Variant::kIdde, true, RunProtocol(in.data, in.splits, p, protocol)});
     }
     if (config.TunesLearner(p.learner.name)) {
       ProtocolOptions tuned = protocol;
       tuned.tuning = config.tuning;
       tuned.tuning.num_threads = 1;
-      results->variants.push_back({model, p.learner.name, "tuned", p.diffusion.enabled,
+      results->variants.push_back({model, p.learner.name, Variant::kTuned, p.diffusion.enabled,
                                    RunProtocol(in.data, in.splits, p, tuned)});
     }
     if (config.outputs.leaky_ablation && p.diffusion.enabled) {
@@ -151,7 +151,7 @@ void EvaluateLearners(const ExperimentConfig& config, int m, const StudyInputs& 
       leaky.leaky = true;
       leaky.geometries = nullptr;
       results->variants.push_back(
-          {model, p.learner.name, "leaky", true, RunProtocol(in.data, in.splits, p, leaky)});
+          {model, p.learner.name, Variant::kLeaky, true, RunProtocol(in.data, in.splits, p, leaky)});
     }
   }
 }
