@@ -41,6 +41,10 @@ add_library(idcal_kinematics
   kinematics/mcpc_model.cc
   kinematics/model_factory.cc
   kinematics/error_terms.cc
+  kinematics/error_term_support.cc
+  kinematics/compliance_term.cc
+  kinematics/gravity_shape_term.cc
+  kinematics/harmonics_term.cc
   kinematics/synthetic_robot.cc
   kinematics/joint_chain.cc
   kinematics/kinematics_export.cc

@@ -10,13 +10,12 @@
 #include <Eigen/Geometry>
 
 #include "idcal/core/error.h"
+#include "error_term_support.h"
 #include "frames.h"
 
 namespace idcal {
 
 namespace {
-
-constexpr double kStandardGravity = 9.80665;  // m/s^2
 
 const std::vector<std::string>& Kinds() {
   static const std::vector<std::string> kinds = {"compliance", "gravity_shape", "harmonics"};
@@ -28,239 +27,6 @@ std::string JoinInts(const std::vector<int>& values) {
   for (int v : values) out += (out.empty() ? "" : ",") + std::to_string(v);
   return out;
 }
-
-// The nominal chain at q: axis and origin of every joint, every link's centre of mass and the
-// flange frame, in the base frame [mm].
-struct GravityFrames {
-  std::vector<Eigen::Vector3d> axis, origin, com;
-  Eigen::Isometry3d flange = Eigen::Isometry3d::Identity();
-};
-
-GravityFrames FramesAt(const RobotGeometry& robot, const double* q) {
-  const int n = robot.NumJoints();
-  GravityFrames out;
-  Eigen::Isometry3d x = internal::PoseFromVector(robot.base);
-  for (int i = 0; i < n; ++i) {
-    out.axis.push_back(x.linear().col(2));
-    out.origin.push_back(x.translation());
-    x = x * internal::DhLink(q[i] + robot.theta_offset[i], robot.d[i], robot.a[i], robot.alpha[i]);
-    out.com.push_back(robot.links.empty() ? x.translation() : x * robot.links[i].com);
-  }
-  out.flange = x * internal::PoseFromVector(robot.flange);
-  return out;
-}
-
-// w_i = g0 (g x z_i) / 1000: tau_i = m (c - o_i) . w_i [N m] for a mass m [kg] at c [mm].
-Eigen::Vector3d TorqueArm(const Eigen::Vector3d& gravity, const Eigen::Vector3d& axis) {
-  return kStandardGravity * 1e-3 * gravity.cross(axis);
-}
-
-// Torque [N m] about joint i (0-based) of the links beyond it and the payload of `robot`, with
-// TorqueArm w of that joint.
-double LinkTorque(const RobotGeometry& robot, const GravityFrames& f, int i, const Eigen::Vector3d& w) {
-  double tau = 0.0;
-  for (int j = i; j < robot.NumJoints(); ++j) tau += robot.links[j].mass * (f.com[j] - f.origin[i]).dot(w);
-  if (robot.payload.mass != 0.0) {
-    tau += robot.payload.mass * (f.flange * robot.payload.com - f.origin[i]).dot(w);
-  }
-  return tau;
-}
-
-std::vector<int> CheckedJoints(const ErrorTermSpec& spec, int n, std::vector<int> defaults) {
-  std::vector<int> joints = spec.joints.empty() ? std::move(defaults) : spec.joints;
-  std::sort(joints.begin(), joints.end());
-  for (size_t k = 0; k < joints.size(); ++k) {
-    if (joints[k] < 1 || joints[k] > n) {
-      throw InputError("calibration.terms: " + spec.kind + " joint " + std::to_string(joints[k]) +
-                       " is not a joint of this " + std::to_string(n) + "-joint robot");
-    }
-    if (k > 0 && joints[k] == joints[k - 1]) {
-      throw InputError("calibration.terms: " + spec.kind + " lists joint " +
-                       std::to_string(joints[k]) + " twice");
-    }
-  }
-  if (joints.empty()) throw InputError("calibration.terms: " + spec.kind + " selects no joint");
-  return joints;
-}
-
-std::vector<int> Range(int from, int to) {
-  std::vector<int> out;
-  for (int j = from; j <= to; ++j) out.push_back(j);
-  return out;
-}
-
-class TermBase : public JointErrorTerm {
- public:
-  TermBase(ErrorTermSpec spec, int num_joints) : spec_(std::move(spec)), n_(num_joints) {}
-  const ErrorTermSpec& Spec() const override { return spec_; }
-  const std::vector<ParameterInfo>& Parameters() const override { return params_; }
-  Eigen::VectorXd NominalParameters() const override { return nominal_; }
-
- protected:
-  void Add(const std::string& name, ParameterUnit unit, double nominal = 0.0) {
-    params_.push_back({name, unit});
-    nominal_.conservativeResize(nominal_.size() + 1);
-    nominal_(nominal_.size() - 1) = nominal;
-  }
-  // Clears the n x m Jacobian.
-  void ZeroJacobian(double* jacobian) const {
-    if (jacobian != nullptr) std::fill(jacobian, jacobian + n_ * NumParameters(), 0.0);
-  }
-
-  ErrorTermSpec spec_;
-  int n_;
-  std::vector<int> joints_;  // 1-based, ascending
-  std::vector<ParameterInfo> params_;
-  Eigen::VectorXd nominal_;
-};
-
-class ComplianceTerm final : public TermBase {
- public:
-  ComplianceTerm(const ErrorTermSpec& spec, const RobotGeometry& robot)
-      : TermBase(spec, robot.NumJoints()), robot_(robot) {
-    if (!robot.HasMasses()) {
-      throw InputError("calibration.terms: compliance needs the link masses and centres of mass "
-                       "of robot '" + robot.name + "' (its file has no `links`); gravity_shape "
-                       "needs none");
-    }
-    if (spec.payload && !(spec.start > 0)) {
-      throw InputError("calibration.terms: compliance with payload: true needs start > 0 (the "
-                       "payload's columns are k_i times the lever arm and vanish at k = 0)");
-    }
-    if (spec.gravity.norm() < 1e-9) throw InputError("calibration.terms: gravity direction is zero");
-    gravity_ = spec.gravity.normalized();
-    joints_ = CheckedJoints(spec, n_, Range(2, n_));
-    for (int j : joints_) Add("k" + std::to_string(j), ParameterUnit::kRadianPerNewtonMetre, spec.start);
-    if (spec.payload) {
-      payload_ = NumParameters();
-      Add("payload_mass", ParameterUnit::kKilogram, robot.payload.mass);
-      Add("payload_cx", ParameterUnit::kMillimetre, robot.payload.com(0));
-      Add("payload_cy", ParameterUnit::kMillimetre, robot.payload.com(1));
-      Add("payload_cz", ParameterUnit::kMillimetre, robot.payload.com(2));
-      robot_.payload = LinkInertia();  // the parameters carry it
-    }
-  }
-
-  void Offsets(const double* theta, const double* q, double* dq, double* jacobian) const override {
-    ZeroJacobian(jacobian);
-    const GravityFrames f = FramesAt(robot_, q);
-    const int m = NumParameters();
-    Eigen::Vector3d payload_com = Eigen::Vector3d::Zero();
-    double payload_mass = 0.0;
-    if (payload_ >= 0) {
-      payload_mass = theta[payload_];
-      payload_com = f.flange * Eigen::Vector3d(theta[payload_ + 1], theta[payload_ + 2],
-                                               theta[payload_ + 3]);
-    }
-    for (size_t c = 0; c < joints_.size(); ++c) {
-      const int i = joints_[c] - 1;
-      const Eigen::Vector3d w = TorqueArm(gravity_, f.axis[i]);
-      double tau = LinkTorque(robot_, f, i, w);
-      if (payload_ >= 0) tau += payload_mass * (payload_com - f.origin[i]).dot(w);
-      dq[i] += theta[c] * tau;
-      if (jacobian == nullptr) continue;
-      double* row = jacobian + i * m;
-      row[c] = tau;
-      if (payload_ >= 0) {
-        row[payload_] = theta[c] * (payload_com - f.origin[i]).dot(w);
-        const Eigen::Vector3d dc = theta[c] * payload_mass * (f.flange.linear().transpose() * w);
-        for (int a = 0; a < 3; ++a) row[payload_ + 1 + a] = dc(a);
-      }
-    }
-  }
-
-  std::unique_ptr<JointErrorTerm> Clone() const override {
-    return std::make_unique<ComplianceTerm>(*this);
-  }
-
- private:
-  RobotGeometry robot_;
-  Eigen::Vector3d gravity_;
-  int payload_ = -1;
-};
-
-class GravityShapeTerm final : public TermBase {
- public:
-  GravityShapeTerm(const ErrorTermSpec& spec, int n) : TermBase(spec, n) {
-    joints_ = CheckedJoints(spec, n_, Range(2, std::min(4, n_)));
-    for (size_t a = 0; a < joints_.size(); ++a) {
-      for (size_t b = a; b < joints_.size(); ++b) {
-        const std::string tag = "gs" + std::to_string(joints_[a]) + "_";
-        Add(tag + "c" + std::to_string(joints_[b]), ParameterUnit::kRadian);
-        Add(tag + "s" + std::to_string(joints_[b]), ParameterUnit::kRadian);
-      }
-    }
-  }
-
-  void Offsets(const double* theta, const double* q, double* dq, double* jacobian) const override {
-    ZeroJacobian(jacobian);
-    const size_t count = joints_.size();
-    std::vector<double> cs(count), sn(count);
-    double sum = 0.0;
-    for (size_t k = 0; k < count; ++k) {
-      sum += q[joints_[k] - 1];
-      cs[k] = std::cos(sum);
-      sn[k] = std::sin(sum);
-    }
-    int p = 0;
-    for (size_t a = 0; a < count; ++a) {
-      const int i = joints_[a] - 1;
-      for (size_t b = a; b < count; ++b, p += 2) {
-        dq[i] += theta[p] * cs[b] + theta[p + 1] * sn[b];
-        if (jacobian != nullptr) {
-          jacobian[i * NumParameters() + p] = cs[b];
-          jacobian[i * NumParameters() + p + 1] = sn[b];
-        }
-      }
-    }
-  }
-
-  std::unique_ptr<JointErrorTerm> Clone() const override {
-    return std::make_unique<GravityShapeTerm>(*this);
-  }
-};
-
-class HarmonicsTerm final : public TermBase {
- public:
-  HarmonicsTerm(const ErrorTermSpec& spec, int n) : TermBase(spec, n) {
-    joints_ = CheckedJoints(spec, n_, Range(2, n_));
-    if (spec.orders.empty()) throw InputError("calibration.terms: harmonics needs orders");
-    for (int h : spec.orders) {
-      if (h < 1 || h > 8) {
-        throw InputError("calibration.terms: harmonics order " + std::to_string(h) +
-                         " is not in [1, 8]");
-      }
-    }
-    for (int j : joints_) {
-      for (int h : spec.orders) {
-        const std::string tag = "h" + std::to_string(j) + "_";
-        Add(tag + "s" + std::to_string(h), ParameterUnit::kRadian);
-        Add(tag + "c" + std::to_string(h), ParameterUnit::kRadian);
-      }
-    }
-  }
-
-  void Offsets(const double* theta, const double* q, double* dq, double* jacobian) const override {
-    ZeroJacobian(jacobian);
-    int p = 0;
-    for (int j : joints_) {
-      const int i = j - 1;
-      for (int h : spec_.orders) {
-        const double s = std::sin(h * q[i]), c = std::cos(h * q[i]);
-        dq[i] += theta[p] * s + theta[p + 1] * c;
-        if (jacobian != nullptr) {
-          jacobian[i * NumParameters() + p] = s;
-          jacobian[i * NumParameters() + p + 1] = c;
-        }
-        p += 2;
-      }
-    }
-  }
-
-  std::unique_ptr<JointErrorTerm> Clone() const override {
-    return std::make_unique<HarmonicsTerm>(*this);
-  }
-};
 
 // A geometric model with joint-space terms appended (see WithErrorTerms).
 class TermModel final : public KinematicModel {
@@ -463,9 +229,9 @@ std::vector<std::string> ErrorTermNames() { return Kinds(); }
 
 std::unique_ptr<JointErrorTerm> CreateErrorTerm(const ErrorTermSpec& spec,
                                                 const RobotGeometry& robot) {
-  if (spec.kind == "compliance") return std::make_unique<ComplianceTerm>(spec, robot);
-  if (spec.kind == "gravity_shape") return std::make_unique<GravityShapeTerm>(spec, robot.NumJoints());
-  if (spec.kind == "harmonics") return std::make_unique<HarmonicsTerm>(spec, robot.NumJoints());
+  if (spec.kind == "compliance") return internal::NewComplianceTerm(spec, robot);
+  if (spec.kind == "gravity_shape") return internal::NewGravityShapeTerm(spec, robot.NumJoints());
+  if (spec.kind == "harmonics") return internal::NewHarmonicsTerm(spec, robot.NumJoints());
   throw InputError("unknown error term '" + spec.kind + "' (valid: " + JoinNames(Kinds()) + ")");
 }
 
@@ -480,10 +246,10 @@ Eigen::VectorXd GravityTorques(const RobotGeometry& robot, const Eigen::VectorXd
     throw InputError("gravity torques need the link masses of robot '" + robot.name + "'");
   }
   if (gravity.norm() < 1e-9) throw InputError("gravity torques: gravity direction is zero");
-  const GravityFrames f = FramesAt(robot, q.data());
+  const internal::GravityFrames f = internal::FramesAt(robot, q.data());
   Eigen::VectorXd tau(robot.NumJoints());
   for (int i = 0; i < robot.NumJoints(); ++i) {
-    tau(i) = LinkTorque(robot, f, i, TorqueArm(gravity.normalized(), f.axis[i]));
+    tau(i) = internal::LinkTorque(robot, f, i, internal::TorqueArm(gravity.normalized(), f.axis[i]));
   }
   return tau;
 }
