@@ -211,7 +211,7 @@ void DeclaredFlags::AddTo(FlagSet* set) const {
             ? ""
             : field.default_text;
     if (flag.list && default_text == "[]") default_text = "";
-    if (!flag.switch_value.empty()) default_text = "";
+    if (!flag.switch_value.empty() || flag.no_default) default_text = "";
     const std::string placeholder =
         !flag.switch_value.empty() ? ""
         : flag.placeholder.empty() ? PlaceholderOf(field.spec)

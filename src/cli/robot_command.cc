@@ -1,19 +1,34 @@
 // `idcal robot`: the robot descriptions idcal knows, and any robot file as idcal reads it.
+#include "idcal/calibration/geometry_options.h"
 #include "idcal/cli/commands.h"
+#include "idcal/cli/flags.h"
 #include "idcal/core/error.h"
 #include "idcal/experiment/robot_loader.h"
 
 namespace idcal {
 namespace cli {
+namespace {
+
+// The keys of a robot description (those of a config's calibration section).
+const DeclaredFlags& RobotFlags() {
+  static const DeclaredFlags flags = [] {
+    GeometryOptions defaults;
+    return DeclaredFlags({KeyFlag("show", "robot", "NAME|FILE").NoDefault(),
+                          KeyFlag("base-link", "base_link", "LINK"),
+                          KeyFlag("tip-link", "tip_link", "LINK")},
+                         [&defaults](FieldVisitor* v) { defaults.DeclareFields(v, false); });
+  }();
+  return flags;
+}
+
+}  // namespace
 
 int RunRobot(const std::vector<std::string>& args, std::ostream& out) {
   FlagSet flags("robot",
                 "Prints a robot description as a robot file (YAML): a preset, or a robot file\n"
                 "(*.yaml, *.urdf) as idcal reads it (a URDF's chain as its DH table). Without\n"
                 "--show, lists the presets.");
-  flags.Add({"show", "NAME|FILE", "the preset or robot file to print", ""})
-      .Add({"base-link", "LINK", "URDF: the link the chain starts at", "base_link"})
-      .Add({"tip-link", "LINK", "URDF: the link the chain ends at", "tool0"});
+  RobotFlags().AddTo(&flags);
   flags.Parse(args);
   if (flags.HelpRequested()) {
     out << flags.Help();
@@ -28,7 +43,10 @@ int RunRobot(const std::vector<std::string>& args, std::ostream& out) {
     }
     return kExitOk;
   }
-  out << RobotYaml(LoadRobot(flags.Get("show"), flags.Get("base-link"), flags.Get("tip-link")));
+  GeometryOptions options;
+  ReadOverrides(RobotFlags().Overrides(flags),
+                [&options](FieldVisitor* v) { options.DeclareFields(v, false); }, "idcal robot");
+  out << RobotYaml(LoadRobot(options.robot, options.base_link, options.tip_link));
   return kExitOk;
 }
 

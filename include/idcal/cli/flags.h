@@ -77,6 +77,11 @@ struct KeyFlag {
     switch_value = std::move(value);
     return *this;
   }
+  // The key's default is not the flag's (the command does something else without the flag).
+  KeyFlag& NoDefault() {
+    no_default = true;
+    return *this;
+  }
 
   std::string flag;         // without the leading "--"
   std::string key;          // the dotted key it sets
@@ -84,6 +89,7 @@ struct KeyFlag {
   bool required = false;
   bool list = false;         // comma-separated on the command line, a YAML list for the key
   std::string switch_value;  // not empty: a switch (no value) that sets the key to this YAML value
+  bool no_default = false;   // shows no default in --help
 };
 
 // The key flags of a command over the declarations of the keys they set.
