@@ -106,7 +106,7 @@ int RunCalibrate(const std::vector<std::string>& input, std::ostream& out) {
         << r->mean_mm << " mm mean, " << r->max_mm << " mm max; tool point "
         << r->tool_points[0].transpose() << " mm\n";
   }
-  const auto line = [&](const char* label, const JsonValue* stats) {
+  const auto line = [&](const char* label, const ConfigNode* stats) {
     if (stats == nullptr || stats->IsNull()) return;
     out << "  " << label << ": n=" << stats->Find("n")->AsInteger()
         << " mean=" << stats->Find("mean_mm")->AsNumber()

@@ -287,6 +287,48 @@ std::string DoubleLiteral(double value) {
   return text;
 }
 
+bool ConfigNode::AsBool() const {
+  ParamValue value;
+  std::string error;
+  if (Classify() != ScalarClass::kBool || !ToParam(&value, &error)) {
+    throw std::logic_error("value is not a bool");
+  }
+  return std::get<bool>(value);
+}
+
+long long ConfigNode::AsInteger() const {
+  ParamValue value;
+  std::string error;
+  if (Classify() != ScalarClass::kInt || !ToParam(&value, &error)) {
+    throw std::logic_error("value is not an integer");
+  }
+  return std::get<long long>(value);
+}
+
+double ConfigNode::AsNumber() const {
+  const ScalarClass kind = Classify();
+  if (kind == ScalarClass::kInt) return static_cast<double>(AsInteger());
+  double value = 0;
+  if (kind != ScalarClass::kDouble || !ParseNumberText(text_, &value)) {
+    throw std::logic_error("value is not a number");
+  }
+  return value;
+}
+
+const std::string& ConfigNode::AsString() const {
+  if (!IsScalar() || Classify() != ScalarClass::kString) throw std::logic_error("value is not a string");
+  return text_;
+}
+
+std::size_t ConfigNode::Size() const {
+  return IsList() ? items_.size() : IsMap() ? entries_.size() : 0;
+}
+
+const ConfigNode& ConfigNode::At(std::size_t index) const {
+  if (!IsList() || index >= items_.size()) throw std::out_of_range("ConfigNode::At: index out of range");
+  return items_[index];
+}
+
 ConfigNode ConfigNode::Null(int line) {
   ConfigNode node;
   node.line = line;

@@ -67,19 +67,55 @@ void NewLine(std::string& out, int indent, int depth) {
   out.append(static_cast<std::size_t>(indent) * depth, ' ');
 }
 
+void DumpNode(const ConfigNode& node, std::string& out, int indent, int depth) {
+  switch (node.type()) {
+    case ConfigNode::Type::kNull:
+      out += "null";
+      return;
+    case ConfigNode::Type::kScalar:
+      switch (node.Classify()) {
+        case ScalarClass::kNull:
+          out += "null";
+          return;
+        case ScalarClass::kBool:
+          out += node.AsBool() ? "true" : "false";
+          return;
+        case ScalarClass::kInt:
+          out += std::to_string(node.AsInteger());
+          return;
+        case ScalarClass::kDouble:
+          out += FormatDouble(node.AsNumber());
+          return;
+        case ScalarClass::kString:
+          AppendQuoted(out, node.text());
+          return;
+      }
+      return;
+    case ConfigNode::Type::kList:
+    case ConfigNode::Type::kMap:
+      break;
+  }
+  const bool is_object = node.IsMap();
+  const std::size_t count = is_object ? node.entries().size() : node.items().size();
+  out += is_object ? '{' : '[';
+  for (std::size_t i = 0; i < count; ++i) {
+    if (i > 0) out += ',';
+    NewLine(out, indent, depth + 1);
+    if (is_object) {
+      AppendQuoted(out, node.entries()[i].key);
+      out += indent > 0 ? ": " : ":";
+    }
+    DumpNode(is_object ? node.entries()[i].value : node.items()[i], out, indent, depth + 1);
+  }
+  if (count > 0) NewLine(out, indent, depth);
+  out += is_object ? '}' : ']';
+}
+
 }  // namespace
 
-JsonValue JsonValue::Object() {
-  JsonValue value;
-  value.type_ = Type::kObject;
-  return value;
-}
+JsonValue JsonValue::Object() { return JsonValue(Map()); }
 
-JsonValue JsonValue::Array() {
-  JsonValue value;
-  value.type_ = Type::kArray;
-  return value;
-}
+JsonValue JsonValue::Array() { return JsonValue(List()); }
 
 JsonValue JsonValue::NumberArray(const std::vector<double>& values) {
   JsonValue array = Array();
@@ -88,104 +124,53 @@ JsonValue JsonValue::NumberArray(const std::vector<double>& values) {
 }
 
 JsonValue& JsonValue::Set(const std::string& key, JsonValue value) {
-  if (type_ != Type::kObject) throw std::logic_error("JsonValue::Set on a non-object");
-  for (std::size_t i = 0; i < keys_.size(); ++i) {
-    if (keys_[i] == key) {
-      items_[i] = std::move(value);
-      return *this;
-    }
-  }
-  keys_.push_back(key);
-  items_.push_back(std::move(value));
+  if (!IsMap()) throw std::logic_error("JsonValue::Set on a non-object");
+  ConfigNode::Set(key, std::move(value));
   return *this;
 }
 
 JsonValue& JsonValue::Push(JsonValue value) {
-  if (type_ != Type::kArray) throw std::logic_error("JsonValue::Push on a non-array");
-  items_.push_back(std::move(value));
+  if (!IsList()) throw std::logic_error("JsonValue::Push on a non-array");
+  ConfigNode::Push(std::move(value));
   return *this;
 }
 
 std::string JsonValue::Dump(int indent) const {
   std::string out;
-  DumpTo(out, indent, 0);
+  DumpNode(*this, out, indent, 0);
   return out;
 }
 
-void JsonValue::DumpTo(std::string& out, int indent, int depth) const {
-  switch (type_) {
-    case Type::kNull:
-      out += "null";
-      return;
-    case Type::kBool:
-      out += bool_ ? "true" : "false";
-      return;
-    case Type::kNumber:
-      out += FormatDouble(number_);
-      return;
-    case Type::kInteger:
-      out += std::to_string(integer_);
-      return;
-    case Type::kString:
-      AppendQuoted(out, string_);
-      return;
-    case Type::kArray:
-    case Type::kObject:
+JsonValue::Type JsonValue::type() const {
+  switch (ConfigNode::type()) {
+    case ConfigNode::Type::kNull:
+      return Type::kNull;
+    case ConfigNode::Type::kList:
+      return Type::kArray;
+    case ConfigNode::Type::kMap:
+      return Type::kObject;
+    case ConfigNode::Type::kScalar:
       break;
   }
-  const bool is_object = type_ == Type::kObject;
-  out += is_object ? '{' : '[';
-  for (std::size_t i = 0; i < items_.size(); ++i) {
-    if (i > 0) out += ',';
-    NewLine(out, indent, depth + 1);
-    if (is_object) {
-      AppendQuoted(out, keys_[i]);
-      out += indent > 0 ? ": " : ":";
-    }
-    items_[i].DumpTo(out, indent, depth + 1);
+  switch (Classify()) {
+    case ScalarClass::kNull:
+      return Type::kNull;
+    case ScalarClass::kBool:
+      return Type::kBool;
+    case ScalarClass::kInt:
+      return Type::kInteger;
+    case ScalarClass::kDouble:
+      return Type::kNumber;
+    case ScalarClass::kString:
+      break;
   }
-  if (!items_.empty()) NewLine(out, indent, depth);
-  out += is_object ? '}' : ']';
+  return Type::kString;
 }
 
-bool JsonValue::AsBool() const {
-  if (type_ != Type::kBool) throw std::logic_error("JsonValue is not a bool");
-  return bool_;
-}
-
-double JsonValue::AsNumber() const {
-  if (type_ == Type::kInteger) return static_cast<double>(integer_);
-  if (type_ != Type::kNumber) throw std::logic_error("JsonValue is not a number");
-  return number_;
-}
-
-long long JsonValue::AsInteger() const {
-  if (type_ != Type::kInteger) throw std::logic_error("JsonValue is not an integer");
-  return integer_;
-}
-
-const std::string& JsonValue::AsString() const {
-  if (type_ != Type::kString) throw std::logic_error("JsonValue is not a string");
-  return string_;
-}
-
-std::size_t JsonValue::Size() const {
-  return (type_ == Type::kArray || type_ == Type::kObject) ? items_.size() : 0;
-}
-
-const JsonValue& JsonValue::At(std::size_t index) const {
-  if (type_ != Type::kArray || index >= items_.size()) {
-    throw std::out_of_range("JsonValue::At: index out of range");
-  }
-  return items_[index];
-}
-
-const JsonValue* JsonValue::Find(const std::string& key) const {
-  if (type_ != Type::kObject) return nullptr;
-  for (std::size_t i = 0; i < keys_.size(); ++i) {
-    if (keys_[i] == key) return &items_[i];
-  }
-  return nullptr;
+std::vector<std::string> JsonValue::Keys() const {
+  std::vector<std::string> keys;
+  for (const Entry& entry : entries()) keys.push_back(entry.key);
+  return keys;
 }
 
 }  // namespace idcal

@@ -1,8 +1,11 @@
 #include "idcal/core/json_writer.h"
 
+#include "idcal/core/json_reader.h"
+
 #include <gtest/gtest.h>
 
 #include <cstddef>
+#include <cmath>
 #include <cstdlib>
 #include <limits>
 #include <stdexcept>
@@ -128,6 +131,33 @@ TEST(JsonValueTest, TypeMismatchesThrow) {
   EXPECT_THROW(JsonValue("s").AsNumber(), std::logic_error);
   EXPECT_THROW(JsonValue(1).AsBool(), std::logic_error);
   EXPECT_THROW(JsonValue::Array().At(0), std::out_of_range);
+}
+
+// One value tree: a JsonValue is the ConfigNode it writes, so what the JSON reader reads back
+// from Dump() has the same values and kinds, and the tree writes as YAML too.
+TEST(JsonValueTest, IsTheConfigNodeItWrites) {
+  JsonValue object = JsonValue::Object();
+  object.Set("n", 60).Set("rms", 0.75).Set("whole", 3.0).Set("label", "true");
+  object.Set("list", JsonValue::NumberArray({1.0, 2.5})).Set("none", nullptr).Set("ok", false);
+  const ConfigNode& tree = object;
+  const ConfigNode back = ParseJson(object.Dump(), "test.json");
+  for (const char* key : {"n", "rms", "label", "ok"}) {
+    ASSERT_NE(back.Find(key), nullptr) << key;
+    EXPECT_EQ(back.Find(key)->Classify(), tree.Find(key)->Classify()) << key;
+  }
+  EXPECT_EQ(back.Find("n")->AsInteger(), 60);
+  EXPECT_EQ(back.Find("rms")->AsNumber(), 0.75);
+  EXPECT_EQ(back.Find("whole")->AsNumber(), 3.0);  // written "3": a number either way
+  EXPECT_EQ(tree.Find("whole")->Classify(), ScalarClass::kDouble);
+  EXPECT_EQ(back.Find("label")->AsString(), "true");  // a string, not a bool
+  EXPECT_TRUE(back.Find("none")->IsNull());
+  EXPECT_EQ(back.Find("list")->Size(), 2u);
+  EXPECT_EQ(back.Find("list")->At(1).AsNumber(), 2.5);
+  EXPECT_NE(ToYamlText(tree).find("label: \"true\""), std::string::npos) << ToYamlText(tree);
+  // Non-finite numbers are kept in the tree and written as null.
+  JsonValue nan(std::numeric_limits<double>::quiet_NaN());
+  EXPECT_TRUE(std::isnan(nan.AsNumber()));
+  EXPECT_EQ(nan.Dump(), "null");
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #ifndef IDCAL_CORE_CONFIG_NODE_H_
 #define IDCAL_CORE_CONFIG_NODE_H_
 
+#include <cstddef>
 #include <string>
 #include <utility>
 #include <vector>
@@ -59,6 +60,16 @@ class ConfigNode {
   // The scalar as a typed parameter value; false with a reason for null, collections or an
   // integer out of range.
   bool ToParam(ParamValue* value, std::string* error) const;
+  // Typed reads (std::logic_error when the node is not a scalar of that kind): a bool, an
+  // integer, a number (integers too), a string (a quoted scalar or plain text that reads as one).
+  bool AsBool() const;
+  long long AsInteger() const;
+  double AsNumber() const;
+  const std::string& AsString() const;
+  // Elements of a list or members of a map (0 for other nodes).
+  std::size_t Size() const;
+  // A list's element; std::out_of_range on a bad index or a node that is not a list.
+  const ConfigNode& At(std::size_t index) const;
 
   // Lists.
   const std::vector<ConfigNode>& items() const { return items_; }
