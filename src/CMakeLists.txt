@@ -45,6 +45,7 @@ add_library(idcal_kinematics
   kinematics/compliance_term.cc
   kinematics/gravity_shape_term.cc
   kinematics/harmonics_term.cc
+  kinematics/joint_map_term.cc
   kinematics/synthetic_robot.cc
   kinematics/joint_chain.cc
   kinematics/kinematics_export.cc

@@ -71,6 +71,7 @@ std::unique_ptr<JointErrorTerm> NewComplianceTerm(const ErrorTermSpec& spec,
                                                   const RobotGeometry& robot);
 std::unique_ptr<JointErrorTerm> NewGravityShapeTerm(const ErrorTermSpec& spec, int num_joints);
 std::unique_ptr<JointErrorTerm> NewHarmonicsTerm(const ErrorTermSpec& spec, int num_joints);
+std::unique_ptr<JointErrorTerm> NewJointMapTerm(const ErrorTermSpec& spec, int num_joints);
 
 }  // namespace internal
 }  // namespace idcal

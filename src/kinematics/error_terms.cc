@@ -18,7 +18,8 @@ namespace idcal {
 namespace {
 
 const std::vector<std::string>& Kinds() {
-  static const std::vector<std::string> kinds = {"compliance", "gravity_shape", "harmonics"};
+  static const std::vector<std::string> kinds = {"compliance", "gravity_shape", "harmonics",
+                                                 "joint_map"};
   return kinds;
 }
 
@@ -190,18 +191,24 @@ class TermModel final : public KinematicModel {
 void ErrorTermSpec::DeclareFields(FieldVisitor* v) {
   v->Visit(Field("kind", "error term: compliance (gravity torques from the robot's masses times a "
                          "compliance per joint), gravity_shape (cos/sin of joint sums), "
-                         "harmonics (sin/cos of h q per joint)")
+                         "harmonics (sin/cos of h q per joint, chosen orders), joint_map (cos/sin "
+                         "of h q per joint for every order up to max_order)")
                .Choices(Kinds())
                .Required(),
            &kind);
   v->Visit(Field("joints", "joints (1-based) the term corrects; empty = the kind's default "
-                           "(compliance, harmonics: 2..n; gravity_shape: 2..4)")
+                           "(compliance, harmonics: 2..n; gravity_shape: 2..4; joint_map: "
+                           "1..n)")
                .Range(1, 64)
                .OrEmpty()
                .Nullable(),
            &joints);
-  v->Visit(Field("orders", "harmonics: the orders h of sin(h q), cos(h q)").Range(1, 8).MinItems(1),
+  v->Visit(Field("orders", "harmonics: the orders h of sin(h q), cos(h q)").Range(1, 64).MinItems(1),
            &orders);
+  v->Visit(Field("max_order", "joint_map: the highest order h of cos(h q), sin(h q); every order "
+                              "from 1 is fitted")
+               .Range(1, 64),
+           &max_order);
   v->Visit(Field("payload", "compliance: payload mass [kg] and centre [mm, flange frame] as "
                             "parameters (start from the robot file's payload)"),
            &payload);
@@ -217,12 +224,14 @@ std::string ErrorTermSpec::Label() const {
   std::string out = kind + "(" + (joints.empty() ? std::string("default") : JoinInts(joints));
   if (kind == "harmonics") out += "; " + JoinInts(orders);
   if (kind == "compliance" && payload) out += "; payload";
+  if (kind == "joint_map") out += "; " + std::to_string(max_order);
   return out + ")";
 }
 
 bool ErrorTermSpec::operator==(const ErrorTermSpec& o) const {
-  return kind == o.kind && joints == o.joints && orders == o.orders && payload == o.payload &&
-         start == o.start && gravity == o.gravity;
+  return kind == o.kind && joints == o.joints && orders == o.orders &&
+         max_order == o.max_order && payload == o.payload && start == o.start &&
+         gravity == o.gravity;
 }
 
 std::vector<std::string> ErrorTermNames() { return Kinds(); }
@@ -232,6 +241,7 @@ std::unique_ptr<JointErrorTerm> CreateErrorTerm(const ErrorTermSpec& spec,
   if (spec.kind == "compliance") return internal::NewComplianceTerm(spec, robot);
   if (spec.kind == "gravity_shape") return internal::NewGravityShapeTerm(spec, robot.NumJoints());
   if (spec.kind == "harmonics") return internal::NewHarmonicsTerm(spec, robot.NumJoints());
+  if (spec.kind == "joint_map") return internal::NewJointMapTerm(spec, robot.NumJoints());
   throw InputError("unknown error term '" + spec.kind + "' (valid: " + JoinNames(Kinds()) + ")");
 }
 

@@ -16,9 +16,9 @@ class HarmonicsTerm final : public TermBase {
     joints_ = CheckedJoints(spec, n_, Range(2, n_));
     if (spec.orders.empty()) throw InputError("calibration.terms: harmonics needs orders");
     for (int h : spec.orders) {
-      if (h < 1 || h > 8) {
+      if (h < 1 || h > 64) {
         throw InputError("calibration.terms: harmonics order " + std::to_string(h) +
-                         " is not in [1, 8]");
+                         " is not in [1, 64]");
       }
     }
     for (int j : joints_) {

@@ -237,6 +237,50 @@ TEST(Compliance, SyntheticRobotWithKnownCompliancesIsRecovered) {
   EXPECT_GT(std::sqrt((rigid - test.measured).rowwise().squaredNorm().mean()), 5 * rms);
 }
 
+// Cyclic gear errors at high orders (joint 1 at order 11, joint 2 at orders 20 and 23, 0.2-0.3
+// mrad, beside a perturbed geometry) are recovered by a joint map to order 24, within the noise;
+// the geometry alone leaves them in the residual.
+TEST(JointMap, SyntheticGearErrorsAtHighOrdersAreRecovered) {
+  const RobotGeometry robot = Ur10eGeometry();
+  ErrorTermSpec map = Term("joint_map", {1, 2});
+  map.max_order = 24;
+  const auto model = Make("mcpc", {map}, robot);
+  EXPECT_EQ(model->NumParameters(), CreateKinematicModel("mcpc", robot)->NumParameters() + 96);
+  SyntheticRobotOptions options;
+  options.noise_mm = 0.01;
+  options.seed = 12;
+  SyntheticRobot truth = MakeSyntheticRobot(*model, options, 10);
+  const int first = model->FindParameter("m1_c1");
+  ASSERT_GE(first, 0);
+  truth.true_parameters.tail(96).setZero();  // the synthetic perturbation's map coefficients
+  const std::vector<std::pair<std::string, double>> gears = {
+      {"m1_c11", 2.5e-4}, {"m2_s20", 3e-4}, {"m2_c23", -2e-4}};
+  for (const auto& [name, value] : gears) truth.true_parameters(model->FindParameter(name)) = value;
+  const Eigen::MatrixXd q = RandomJointAngles(600, 6, -3.0, 3.0, 31);
+  const PoseDataset train = MeasureSyntheticPoses(*model, truth.true_parameters, q, 0.01, 5);
+  const Eigen::MatrixXd q_test = RandomJointAngles(200, 6, -3.0, 3.0, 32);
+  const PoseDataset test = MeasureSyntheticPoses(*model, truth.true_parameters, q_test, 0.01, 6);
+
+  CalibratorOptions calibrator;
+  calibrator.linear_solver = LinearSolverKind::kDenseNormalCholesky;
+  const CalibrationSummary fit = Calibrate(*model, train.q, train.measured, calibrator);
+  ASSERT_TRUE(fit.usable) << fit.message;
+  for (const auto& [name, value] : gears) {
+    const int k = model->FindParameter(name);
+    EXPECT_FALSE(fit.is_fixed[k]) << name;
+    EXPECT_NEAR(fit.parameters(k), value, 2e-5) << name;
+  }
+  // A coefficient the gears do not have stays near 0.
+  EXPECT_LT(std::abs(fit.parameters(model->FindParameter("m2_s7"))), 2e-5);
+  const auto rms = [&](const KinematicModel& m, const Eigen::VectorXd& p) {
+    return std::sqrt((m.Positions(p, test.q) - test.measured).rowwise().squaredNorm().mean());
+  };
+  EXPECT_LT(rms(*model, fit.parameters), 0.03);
+  const auto geometric = CreateKinematicModel("mcpc", robot);
+  const CalibrationSummary plain = Calibrate(*geometric, train.q, train.measured, calibrator);
+  EXPECT_GT(rms(*geometric, plain.parameters), 3 * rms(*model, fit.parameters));
+}
+
 // Identifiability sees each block: the vertical first joint's compliance has a zero column and is
 // fixed; the other compliances, the gravity-shape and the harmonic coefficients are free on
 // poses that move every joint, except where two blocks say the same thing: gravity_shape's

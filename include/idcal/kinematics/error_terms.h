@@ -10,8 +10,14 @@
 //   gravity_shape  dq_i = sum_{k in J, k >= i} (c_ik cos S_k + s_ik sin S_k),  S_k = sum of q_j
 //                  over the selected joints j <= k: the form a compliance model of parallel
 //                  axes reduces to when the masses are unknown (coefficients in rad).
-//   harmonics      dq_i = sum_h (s_ih sin(h q_i) + c_ih cos(h q_i)) for h in `orders` [rad]:
-//                  once- and twice-per-revolution errors of the gears and encoders.
+//   harmonics      dq_i = sum_h (s_ih sin(h q_i) + c_ih cos(h q_i)) for h in `orders` [rad]
+//                  (each in [1, 64]): once- and twice-per-revolution errors of the gears and
+//                  encoders, or chosen orders of a gear's cyclic error.
+//   joint_map      dq_i = sum_{h=1..max_order} (a_ih cos(h q_i) + b_ih sin(h q_i)) [rad]: a joint
+//                  error map, the whole spectrum of each selected joint up to max_order (<= 64),
+//                  for the cyclic transmission errors of the gears at high orders; linear in its
+//                  2 max_order coefficients per joint, which the calibration's prior
+//                  (calibration.prior.weight) holds with a ridge.
 // The Jacobian of a term block is the base model's joint Jacobian (EvaluateWithJoints) times
 // d dq / d theta, analytic. Every term parameter is nominally 0 (the payload its robot file
 // values) and goes through the identifiability analysis like any other: a term the poses cannot
@@ -35,9 +41,10 @@ namespace idcal {
 struct ErrorTermSpec {
   std::string kind = "compliance";  // an ErrorTermNames() entry
   // Joints (1-based); empty = the kind's default (compliance and harmonics: 2..n; gravity_shape:
-  // 2..min(4, n), the parallel shoulder, elbow and wrist-1 axes of a UR arm).
+  // 2..min(4, n), the parallel shoulder, elbow and wrist-1 axes of a UR arm; joint_map: 1..n).
   std::vector<int> joints;
   std::vector<int> orders = {1, 2};  // harmonics
+  int max_order = 16;                 // joint_map: orders 1..max_order
   bool payload = false;              // compliance: payload mass and centre as parameters
   // compliance: start value of each k_i [rad/(N m)] (must be > 0 with payload: true, else the
   // payload's columns vanish at the start and are fixed).
@@ -45,13 +52,14 @@ struct ErrorTermSpec {
   Eigen::Vector3d gravity = Eigen::Vector3d(0, 0, -1);  // compliance: direction, base frame
 
   void DeclareFields(FieldVisitor* v);
-  // "compliance(2,3,4,5,6)", "harmonics(4; 1,2)", "gravity_shape(2,3,4)": a label for tables
+  // "compliance(2,3,4,5,6)", "harmonics(4; 1,2)", "gravity_shape(2,3,4)", "joint_map(1,2; 32)":
+  // a label for tables
   // and selection logs.
   std::string Label() const;
   bool operator==(const ErrorTermSpec& o) const;
 };
 
-// "compliance", "gravity_shape", "harmonics".
+// "compliance", "gravity_shape", "harmonics", "joint_map".
 std::vector<std::string> ErrorTermNames();
 
 class JointErrorTerm {
