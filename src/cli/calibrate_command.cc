@@ -66,8 +66,7 @@ int RunCalibrate(const std::vector<std::string>& input, std::ostream& out) {
       .Add({"force", "", "replace DIR if it exists and is not empty", ""});
   std::vector<ConfigOverride> sets;
   if (!ParseCommandLine(input, &flags, &sets, out)) return kExitOk;
-  std::vector<ConfigOverride> overrides = CalibrateFlags().Overrides(flags);
-  for (const ConfigOverride& o : sets) overrides.push_back(o);
+  const std::vector<ConfigOverride> overrides = CalibrateFlags().Overrides(flags, sets);
   const ExperimentConfig config = ParseExperimentConfig("", "idcal calibrate", overrides);
   const PipelineConfig pipeline = config.Pipeline(0, -1);
   if (pipeline.calibration.IsNominal()) {

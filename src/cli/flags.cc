@@ -155,17 +155,6 @@ const DescribedField& DeclaredFlags::FieldOf(const KeyFlag& flag) const {
   throw std::logic_error("--" + flag.flag + ": no declared key " + flag.key);
 }
 
-bool DeclaredFlags::Declares(const std::string& key) const {
-  for (const DescribedField& field : fields_) {
-    if (field.path == key) return true;
-    const bool open = field.spec.kind == FieldKind::kSection ||
-                      field.spec.kind == FieldKind::kParams ||
-                      field.spec.kind == FieldKind::kValueLists;
-    if (open && key.rfind(field.path + ".", 0) == 0) return true;
-  }
-  return false;
-}
-
 namespace {
 
 // "N", "X", "FILE", "true|false" or the choices "a|b|c".
@@ -220,7 +209,8 @@ void DeclaredFlags::AddTo(FlagSet* set) const {
   }
 }
 
-std::vector<ConfigOverride> DeclaredFlags::Overrides(const FlagSet& set) const {
+std::vector<ConfigOverride> DeclaredFlags::Overrides(const FlagSet& set,
+                                                     const std::vector<ConfigOverride>& sets) const {
   std::vector<ConfigOverride> out;
   for (const KeyFlag& flag : flags_) {
     if (!set.Has(flag.flag)) continue;
@@ -244,6 +234,7 @@ std::vector<ConfigOverride> DeclaredFlags::Overrides(const FlagSet& set) const {
     }
     out.push_back({flag.key, value, "--" + flag.flag});
   }
+  out.insert(out.end(), sets.begin(), sets.end());
   return out;
 }
 

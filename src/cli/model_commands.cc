@@ -82,10 +82,8 @@ const DeclaredFlags& UseFlags(bool compensate) {
 // The flags and --set of `predict` / `compensate`, read through the declarations.
 UseOptions ReadUseOptions(const FlagSet& flags, const std::vector<ConfigOverride>& sets,
                           bool compensate) {
-  std::vector<ConfigOverride> given = UseFlags(compensate).Overrides(flags);
-  for (const ConfigOverride& o : sets) given.push_back(o);
   UseOptions options;
-  ReadOverrides(given, FieldsOf(&options),
+  ReadOverrides(UseFlags(compensate).Overrides(flags, sets), FieldsOf(&options),
                 compensate ? "idcal compensate" : "idcal predict");
   return options;
 }

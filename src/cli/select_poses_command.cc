@@ -124,9 +124,7 @@ int RunSelectPoses(const std::vector<std::string>& args, std::ostream& out) {
   // The flags and --set: calibration.* keys configure the model as in an experiment (robot files
   // read, names checked); the others are the command's own.
   std::vector<ConfigOverride> model_keys, own_keys;
-  std::vector<ConfigOverride> given = SelectPosesFlags().Overrides(flags);
-  for (const ConfigOverride& o : sets) given.push_back(o);
-  for (const ConfigOverride& o : given) {
+  for (const ConfigOverride& o : SelectPosesFlags().Overrides(flags, sets)) {
     (o.path.rfind("calibration.", 0) == 0 ? model_keys : own_keys).push_back(o);
   }
   SelectPosesOptions options;

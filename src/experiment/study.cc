@@ -9,14 +9,6 @@ std::unique_ptr<Study> MakeLearningCurveStudy();
 std::unique_ptr<Study> MakeTransferStudy();
 std::unique_ptr<Study> MakeAblationStudy();
 
-const EnumNames<StudyKind>& StudyKindNames() {
-  static const EnumNames<StudyKind> names = {{StudyKind::kSplits, "splits"},
-                                             {StudyKind::kLearningCurve, "learning_curve"},
-                                             {StudyKind::kTransfer, "transfer"},
-                                             {StudyKind::kAblation, "ablation"}};
-  return names;
-}
-
 std::unique_ptr<Study> MakeStudy(StudyKind kind) {
   switch (kind) {
     case StudyKind::kSplits:

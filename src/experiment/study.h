@@ -35,7 +35,6 @@ namespace idcal {
 namespace internal {
 
 enum class StudyKind { kSplits, kLearningCurve, kTransfer, kAblation };
-const EnumNames<StudyKind>& StudyKindNames();
 
 // The data and its splits; data-dependent problems are reported at the config key behind them.
 struct StudyInputs {

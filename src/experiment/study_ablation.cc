@@ -95,9 +95,9 @@ class AblationStudy final : public Study {
     }
   }
 
-  void Prepare(const ExperimentConfig& config, const StudyInputs& inputs) override {
-    CheckDiffusionSamples(config, {&inputs.splits});
-  }
+  // It runs on the primary study's splits, whose Prepare has checked them (diffusion.samples);
+  // a transfer study, which has none, refuses an ablation.
+  void Prepare(const ExperimentConfig&, const StudyInputs&) override {}
 
   // On the primary study's splits, reusing its first model's geometries where a cell keeps
   // stage 1.

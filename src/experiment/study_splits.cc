@@ -94,9 +94,7 @@ ModelResult EvaluateModel(const ExperimentConfig& config, int m, const StudyInpu
     // poses of data.test as its test part).
     std::unique_ptr<PoseDataset> test;
     if (in.protocol_kind == "holdout") {
-      std::vector<int> rows;
-      for (int i = in.num_train; i < in.data.NumPoses(); ++i) rows.push_back(i);
-      test = std::make_unique<PoseDataset>(in.data.Subset(rows));
+      test = std::make_unique<PoseDataset>(in.data.Subset(in.splits.front().test));
     }
     r.fit_summary = full.ToJson(train, test.get());
   }

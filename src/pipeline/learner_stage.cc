@@ -41,7 +41,12 @@ LearnerStage LearnerStage::Fit(const PipelineConfig& config, const Eigen::Matrix
     stage.training_rows_ = static_cast<int>(X.rows());
     return stage;
   }
-  EnhancedSet own;
+  const bool weighted = config.diffusion.options.weights && stage.learner_->SupportsWeights();
+  const auto train = [&](const Eigen::MatrixXd& rows_X, const Eigen::MatrixXd& rows_Y,
+                         const Eigen::VectorXd& weights) {
+    stage.learner_->Train(rows_X, rows_Y, weighted ? weights : Eigen::VectorXd());
+    stage.training_rows_ = static_cast<int>(rows_X.rows());
+  };
   if (extra == nullptr) {
     if (X.rows() < 2) {
       throw InputError("ID-DE (diffusion.enabled) needs at least 2 training poses, got " +
@@ -49,10 +54,12 @@ LearnerStage LearnerStage::Fit(const PipelineConfig& config, const Eigen::Matrix
     }
     DiffusionOptions options = config.diffusion.options;
     options.seed = config.seed;
-    own = EnhanceTrainingSet(X, Y, options);
-    extra = &own;
+    // The set made from (X, Y) starts with exactly these rows at weight 1: train on it as it is.
+    const EnhancedSet own = EnhanceTrainingSet(X, Y, options);
+    train(own.X, own.Y, own.weights);
+    return stage;
   }
-  // The real rows, then the virtual rows of the set.
+  // The real rows, then the virtual rows of the given set.
   const Eigen::Index virtual_rows = extra->NumRows() - extra->num_real;
   Eigen::MatrixXd rows_X(X.rows() + virtual_rows, X.cols());
   Eigen::MatrixXd rows_Y(rows_X.rows(), Y.cols());
@@ -60,9 +67,7 @@ LearnerStage LearnerStage::Fit(const PipelineConfig& config, const Eigen::Matrix
   rows_X << X, extra->X.bottomRows(virtual_rows);
   rows_Y << Y, extra->Y.bottomRows(virtual_rows);
   weights << Eigen::VectorXd::Ones(X.rows()), extra->weights.tail(virtual_rows);
-  const bool weighted = config.diffusion.options.weights && stage.learner_->SupportsWeights();
-  stage.learner_->Train(rows_X, rows_Y, weighted ? weights : Eigen::VectorXd());
-  stage.training_rows_ = static_cast<int>(rows_X.rows());
+  train(rows_X, rows_Y, weights);
   return stage;
 }
 

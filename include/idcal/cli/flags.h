@@ -105,10 +105,9 @@ class DeclaredFlags {
   void AddTo(FlagSet* set) const;
   // The flags given, as overrides {key, YAML value, "--flag"}, in declaration order: names and
   // paths as strings whatever they look like, numbers as written, lists from comma-separated
-  // items.
-  std::vector<ConfigOverride> Overrides(const FlagSet& set) const;
-  // Whether `key` is declared (or lies below a declared section or free map).
-  bool Declares(const std::string& key) const;
+  // items; then `sets` (the command line's --set KEY=VALUE), which come after and so win.
+  std::vector<ConfigOverride> Overrides(const FlagSet& set,
+                                        const std::vector<ConfigOverride>& sets = {}) const;
 
  private:
   const DescribedField& FieldOf(const KeyFlag& flag) const;
