@@ -72,6 +72,7 @@ add_library(idcal_calibration
   calibration/calibrator.cc
   calibration/calibration_yaml.cc
   calibration/geometry_options.cc
+  calibration/joint_map.cc
   calibration/term_selection.cc
   calibration/pose_checks.cc
   calibration/geometric_fit.cc

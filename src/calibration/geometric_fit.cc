@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include <algorithm>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -205,6 +206,7 @@ void GeometricFit::CheckData(const Options& options, const PoseDataset& train) {
 GeometricFit GeometricFit::Run(const Options& options, const PoseDataset& train, bool calibrate) {
   GeometricFit fit;
   fit.options_ = options;
+  fit.resolved_ = options.calibration;
   // Step 0: paper mode.
   if (options.source == ResidualSource::kColumns) {
     if (options.frame == PoseFrame::kInstrument) {
@@ -247,6 +249,10 @@ GeometricFit GeometricFit::Run(const Options& options, const PoseDataset& train,
   std::shared_ptr<KinematicModel> model = geometry.CreateModel(robot, layout);
   fit.params_ = model->NominalParameters();
   fit.model_ = model;
+  fit.resolved_ = geometry;
+  if (geometry.map.enabled && !geometry.IsNominal()) {
+    CheckJointMapOptions(geometry.map, robot.NumJoints(), train);
+  }
   if (!calibrate || geometry.IsNominal()) return fit;
   // Step 5: the solve.
   const MeasurementSet measured = MakeMeasurementSet(base_train, measurement);
@@ -260,7 +266,66 @@ GeometricFit GeometricFit::Run(const Options& options, const PoseDataset& train,
   HandleOutliers(geometry, *model, train, base_train, &summary, &fit.summary_);
   fit.params_ = summary->parameters;
   fit.summary_.calibration = summary;
+  // Step 7: the joint error map.
+  if (geometry.map.enabled) fit.FitJointMap(robot, layout, base_train, &geometry);
+  geometry.map = JointMapOptions();
+  fit.resolved_ = geometry;
   return fit;
+}
+
+void GeometricFit::FitJointMap(const RobotGeometry& robot, const MeasurementLayout& layout,
+                               const PoseDataset& base_train, GeometryOptions* geometry) {
+  std::vector<int> kept;
+  for (int i = 0; i < base_train.NumPoses(); ++i) {
+    if (std::find(summary_.rejected.begin(), summary_.rejected.end(), base_train.ids[i]) ==
+        summary_.rejected.end()) {
+      kept.push_back(i);
+    }
+  }
+  const PoseDataset train = base_train.Subset(kept);
+  GeometryOptions stage = *geometry;
+  stage.map = JointMapOptions();
+  Eigen::VectorXd second;
+  auto result = std::make_shared<JointMapResult>(
+      SelectJointMap(geometry->map, stage, robot, layout, *model_, params_,
+                     summary_.calibration->identifiability.free, train, options_.seed, &second));
+  summary_.map = result;
+  if (result->Empty()) return;
+  for (const ErrorTermSpec& t : result->Terms()) stage.terms.push_back(t);
+  std::shared_ptr<KinematicModel> with_map = stage.CreateModel(robot, layout);
+  auto summary = std::make_shared<CalibrationSummary>(*summary_.calibration);
+  if (result->fit == JointMapFit::kJoint) {
+    stage.calibrator.prior.weight = result->weight;
+    *summary = Calibrate(*with_map, MakeMeasurementSet(train, stage.calibrator.measurement),
+                         stage.calibrator);
+    if (!summary->usable) {
+      throw std::runtime_error("geometric calibration with the joint error map failed: " +
+                               summary->message);
+    }
+  } else {
+    // The geometry stepped and the map's coefficients from the ridge: the map's without standard
+    // deviation (the ridge is not a likelihood), free, outside the geometry's identifiability
+    // analysis.
+    const Eigen::Index old_count = params_.size(), added = second.size() - old_count;
+    const auto extend = [&](const Eigen::VectorXd& v, double fill) {
+      Eigen::VectorXd out(old_count + added);
+      out << v, Eigen::VectorXd::Constant(added, fill);
+      return out;
+    };
+    summary->parameters = second;
+    summary->start = extend(summary->start, 0.0);
+    summary->stddev = extend(summary->stddev, std::numeric_limits<double>::quiet_NaN());
+    summary->is_fixed.resize(static_cast<size_t>(old_count + added), false);
+    IdentifiabilityReport& id = summary->identifiability;
+    for (Eigen::Index k = 0; k < added; ++k) id.free.push_back(static_cast<int>(old_count + k));
+    id.gram_diagonal = extend(id.gram_diagonal, 0.0);
+    id.num_parameters = static_cast<int>(old_count + added);
+  }
+  model_ = with_map;
+  params_ = summary->parameters;
+  summary_.calibration = summary;
+  geometry->terms = stage.terms;
+  geometry->calibrator.prior.weight = stage.calibrator.prior.weight;
 }
 
 GeometricFit GeometricFit::FromParameters(const Options& options,
@@ -272,6 +337,7 @@ GeometricFit GeometricFit::FromParameters(const Options& options,
   }
   GeometricFit fit;
   fit.options_ = options;
+  fit.resolved_ = options.calibration;
   RobotGeometry robot = options.calibration.Robot();
   if (registration != nullptr) {
     fit.summary_.registration = std::make_shared<const Registration>(*registration);
@@ -344,6 +410,8 @@ JsonValue GeometricFit::ToJson(const PoseDataset& train, const PoseDataset* test
     metrics.Set("warnings", warnings);
   }
   if (summary_.registration != nullptr) metrics.Set("registration", summary_.registration->ToJson());
+  if (summary_.map != nullptr) metrics.Set("map", summary_.map->ToJson());
+  metrics.Set("spectrum", ComputeResidualSpectrum(*model_, params_, train_base).ToJson());
   return metrics;
 }
 

@@ -103,6 +103,9 @@ void GeometryOptions::DeclareFields(FieldVisitor* v, bool with_model) {
   v->Section(Field("selection", "greedy forward selection of further terms (and of "
                                 "calibration.prior.weight) by inner CV on each training part"),
              FieldsOf(&selection));
+  v->Section(Field("map", "joint error map (per joint a Fourier series of its angle, orders and "
+                          "ridge chosen by inner CV) fitted after the geometry"),
+             FieldsOf(&map));
   calibrator.DeclareFields(v);
 }
 

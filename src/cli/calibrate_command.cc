@@ -1,7 +1,11 @@
 // `idcal calibrate`: its flags are config keys (each flag is an override of the key it names, with
 // the key's description and default), so the command and a YAML experiment read the same
 // declarations.
+#include <cstdio>
 #include <iostream>
+#include <sstream>
+#include <utility>
+#include <vector>
 #include <memory>
 
 #include "idcal/calibration/calibration_yaml.h"
@@ -13,6 +17,7 @@
 #include "idcal/data/csv_reader.h"
 #include "idcal/experiment/config_loader.h"
 #include "idcal/experiment/data_loading.h"
+#include "idcal/experiment/spectrum_figure.h"
 #include "idcal/pipeline/fitted_pipeline.h"
 
 namespace idcal {
@@ -93,6 +98,29 @@ int RunCalibrate(const std::vector<std::string>& input, std::ostream& out) {
   run.WriteFile("calibration.yaml", CalibrationYaml(model, summary, options, stage.registration()));
   run.WriteFile("residuals.csv", ResidualsCsv(model, summary.parameters, train_base, test.get()));
   run.WriteFile("metrics.json", metrics.Dump() + "\n");
+  // The residual spectrum per joint: of the geometry (before a joint map) and of the result.
+  std::vector<std::pair<std::string, ResidualSpectrum>> spectra;
+  const ResidualSpectrum final_spectrum =
+      ComputeResidualSpectrum(model, summary.parameters, train_base);
+  if (const JointMapResult* map = stage.map()) {
+    spectra.emplace_back("geometry", map->spectrum);
+    run.WriteFile("map_selection.csv", map->LogCsv());
+  }
+  spectra.emplace_back(stage.map() != nullptr ? "with map" : "", final_spectrum);
+  std::string spectrum_csv = "residual,joint,order,amplitude_urad,rms_um,share\n";
+  for (const auto& [label, spectrum] : spectra) {
+    const std::string csv = spectrum.Csv();
+    std::istringstream lines(csv.substr(csv.find('\n') + 1));
+    for (std::string row; std::getline(lines, row);) {
+      spectrum_csv += (label.empty() ? std::string("geometry") : label) + "," + row + "\n";
+    }
+  }
+  run.WriteFile("spectrum.csv", spectrum_csv);
+  bool figure = false;
+  if (config.outputs.figures && GnuplotAvailable()) {
+    RenderFigures({SpectrumFigure(spectra, "Residual spectrum per joint (training poses)")}, &run);
+    figure = true;
+  }
   run.Commit();
   for (const std::string& w : stage.warnings()) std::cerr << "warning: " << w << "\n";
   if (!stage.outliers().empty()) {
@@ -120,6 +148,22 @@ int RunCalibrate(const std::vector<std::string>& input, std::ostream& out) {
   line("calibrated train", metrics.Find("train"));
   line("nominal test", metrics.Find("nominal_test"));
   line("calibrated test", metrics.Find("test"));
+  if (const JointMapResult* map = stage.map()) {
+    char buffer[256];
+    std::snprintf(buffer, sizeof(buffer),
+                  "joint map: %s (weight %g, %s fit); inner-CV RMS %.4g -> %.4g mm; %.3g s\n",
+                  map->Empty() ? "none chosen" : map->OrdersText().c_str(), map->weight,
+                  EnumToName(JointMapFitNames(), map->fit).c_str(), map->cv_rms_start_mm,
+                  map->cv_rms_mm, map->seconds);
+    out << buffer;
+  }
+  if (const JointMapResult* map = stage.map()) {
+    out << "strongest orders of the geometric residuals: " << map->spectrum.Text() << "\n";
+    out << "strongest orders after the map: " << final_spectrum.Text() << "\n";
+  } else {
+    out << "strongest orders of the residuals: " << final_spectrum.Text() << "\n";
+  }
+  if (!figure && config.outputs.figures) out << "no spectrum figure: gnuplot not found\n";
   out << "wrote " << run.final_path() << "\n";
   return summary.usable ? kExitOk : kExitInternal;
 }

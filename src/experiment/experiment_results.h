@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "idcal/calibration/calibrator.h"
+#include "idcal/calibration/joint_map.h"
 #include "idcal/core/error_stats.h"
 #include "idcal/core/run_directory.h"
 #include "idcal/evaluation/protocol.h"
@@ -43,6 +44,12 @@ struct ModelResult {
   std::vector<std::shared_ptr<const TermSelectionResult>> selections;
   std::shared_ptr<const TermSelectionResult> full_selection;
   std::vector<ErrorStats> non_nested_held_out;
+  // With calibration.map: each split's map (nested) and the map on every training row.
+  std::vector<std::shared_ptr<const JointMapResult>> maps;
+  std::shared_ptr<const JointMapResult> full_map;
+  // The residual spectrum of the geometry on every training row (before a map); empty
+  // (max_order 0) for the nominal model.
+  ResidualSpectrum spectrum;
 };
 
 // How a run trains a learner: without ID-DE, with ID-DE, tuned on inner CV, or the leaky

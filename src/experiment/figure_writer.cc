@@ -3,6 +3,7 @@
 #include <cmath>
 #include <set>
 
+#include "idcal/experiment/spectrum_figure.h"
 #include "experiment_results.h"
 #include "idcal/core/error_stats.h"
 #include "idcal/report/figure.h"
@@ -256,10 +257,21 @@ Figure LearningCurveFigure(const ExperimentResults& results) {
   return fig;
 }
 
+Figure RunSpectrumFigure(const ExperimentResults& results) {
+  std::vector<std::pair<std::string, ResidualSpectrum>> spectra;
+  for (const ModelResult& m : results.models) {
+    spectra.emplace_back(results.models.size() > 1 ? m.model : std::string(), m.spectrum);
+  }
+  return SpectrumFigure(spectra, "Residual spectrum of the geometry per joint (all training poses)");
+}
+
 void WriteFigures(const ExperimentResults& results, RunDirectory* run) {
   std::vector<Figure> figs;
   if (!results.learning_curve.empty()) figs.push_back(LearningCurveFigure(results));
   if (!results.models.empty()) figs.push_back(CalibrationFigure(results));
+  bool spectrum = false;
+  for (const ModelResult& m : results.models) spectrum |= m.spectrum.max_order > 0;
+  if (spectrum) figs.push_back(RunSpectrumFigure(results));
   if (!results.variants.empty()) {
     figs.push_back(LearnerBars(results, "fig4_learners", "residual_mse", "residual MSE [mm^2]"));
     figs.push_back(LearnerBars(results, "fig4_learners_mae", "residual_mae", "residual MAE [mm]"));
@@ -274,4 +286,29 @@ void WriteFigures(const ExperimentResults& results, RunDirectory* run) {
 }
 
 }  // namespace internal
+
+Figure SpectrumFigure(const std::vector<std::pair<std::string, ResidualSpectrum>>& spectra,
+                      const std::string& title) {
+  LinePlot plot;
+  plot.points = false;
+  for (const auto& [label, spectrum] : spectra) {
+    for (int j = 1; j <= spectrum.num_joints && spectrum.max_order > 0; ++j) {
+      LineSeries line;
+      line.label = (label.empty() ? std::string() : label + " ") + "joint " + std::to_string(j);
+      for (int h = 1; h <= spectrum.max_order; ++h) {
+        line.x.push_back(h);
+        line.y.push_back(spectrum.At(j, h).rms_um);
+      }
+      plot.series.push_back(line);
+    }
+  }
+  Figure fig;
+  fig.name = "spectrum";
+  fig.title = title;
+  fig.x_label = "order h (cycles per revolution)";
+  fig.y_label = "RMS position error explained [micrometre]";
+  fig.data = plot;
+  return fig;
+}
+
 }  // namespace idcal

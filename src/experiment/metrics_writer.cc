@@ -96,6 +96,46 @@ JsonValue SelectionJson(const ModelResult& m) {
   return out;
 }
 
+// The joint error map of a model: the choice on every training row, each split's nested choice
+// with its inner CV error and its outer test error, and the optimism of the inner CV.
+JsonValue MapJson(const ModelResult& m) {
+  JsonValue out = JsonValue::Object();
+  if (m.full_map != nullptr) {
+    JsonValue full = m.full_map->ToJson();
+    full.Set("spectrum", JsonValue());
+    out.Set("all_training_rows", full);
+  }
+  JsonValue splits = JsonValue::Array();
+  std::vector<double> inner, held;
+  for (size_t s = 0; s < m.maps.size(); ++s) {
+    const JointMapResult& map = *m.maps[s];
+    JsonValue entry = JsonValue::Object();
+    entry.Set("split", static_cast<int>(s));
+    entry.Set("orders", map.OrdersText());
+    entry.Set("weight", map.weight);
+    entry.Set("geometry_weight", map.geometry_weight);
+    entry.Set("fit", EnumToName(JointMapFitNames(), map.fit));
+    entry.Set("cv_rms_mm", map.cv_rms_mm);
+    if (std::isfinite(map.cv_mean_second_mm)) {
+      const double cv = map.fit == JointMapFit::kJoint ? map.cv_mean_joint_mm : map.cv_mean_second_mm;
+      entry.Set("cv_mean_mm", cv);
+      inner.push_back(cv);
+      held.push_back(m.held_out[s].mean_mm);
+    }
+    entry.Set("test_mean_mm", m.held_out[s].mean_mm);
+    entry.Set("seconds", map.seconds);
+    splits.Push(entry);
+  }
+  out.Set("splits", splits);
+  if (!inner.empty()) {
+    const double in = Summarize(inner).mean, test = Summarize(held).mean;
+    out.Set("inner_cv_mean_mm", in);
+    out.Set("nested_test_mean_mm", test);
+    out.Set("inner_cv_optimism_mm", test - in);
+  }
+  return out;
+}
+
 JsonValue CalibrationJson(const ModelResult& m) {
   JsonValue entry = JsonValue::Object();
   entry.Set("model", m.model);
@@ -117,6 +157,8 @@ JsonValue CalibrationJson(const ModelResult& m) {
   entry.Set("held_out", SplitStatsJson(m.held_out));
   entry.Set("nominal_held_out", SplitStatsJson(m.model_nominal));
   if (m.full_selection != nullptr) entry.Set("selection", SelectionJson(m));
+  if (m.full_map != nullptr || !m.maps.empty()) entry.Set("map", MapJson(m));
+  if (m.spectrum.max_order > 0) entry.Set("spectrum", m.spectrum.ToJson());
   entry.Set("outliers", OutliersJson(m.outliers));
   JsonValue rejected = JsonValue::Array();
   for (int n : m.rejected) rejected.Push(n);
@@ -352,11 +394,51 @@ std::string SelectionCsv(const ExperimentResults& results) {
   return csv.str();
 }
 
+std::string MapCsv(const ExperimentResults& results) {
+  std::ostringstream csv;
+  csv << "model,split,orders,weight,geometry_weight,fit,cv_rms_start_mm,cv_rms_mm,"
+         "cv_mean_second_mm,cv_mean_joint_mm,seconds\n";
+  char buffer[256];
+  for (const ModelResult& m : results.models) {
+    for (size_t s = 0; s <= m.maps.size(); ++s) {
+      const JointMapResult* map = s < m.maps.size() ? m.maps[s].get() : m.full_map.get();
+      if (map == nullptr) continue;
+      std::snprintf(buffer, sizeof(buffer), "%.6g,%.6g,%s,%.10g,%.10g,%.10g,%.10g,%.4g",
+                    map->weight, map->geometry_weight, EnumToName(JointMapFitNames(), map->fit).c_str(), map->cv_rms_start_mm,
+                    map->cv_rms_mm, map->cv_mean_second_mm, map->cv_mean_joint_mm, map->seconds);
+      csv << m.model << "," << (s < m.maps.size() ? std::to_string(s) : "all") << ",\""
+          << map->OrdersText() << "\"," << buffer << "\n";
+    }
+  }
+  return csv.str();
+}
+
+std::string SpectrumCsv(const ExperimentResults& results) {
+  std::ostringstream csv;
+  csv << "model,joint,order,amplitude_urad,rms_um,share\n";
+  char buffer[128];
+  for (const ModelResult& m : results.models) {
+    for (const SpectrumLine& l : m.spectrum.lines) {
+      std::snprintf(buffer, sizeof(buffer), "%d,%d,%.6g,%.6g,%.6g", l.joint, l.order,
+                    l.amplitude_urad, l.rms_um, l.share);
+      csv << m.model << "," << buffer << "\n";
+    }
+  }
+  return csv.str();
+}
+
 void WriteResultFiles(const ExperimentResults& results, RunDirectory* run) {
   run->WriteFile("per_split.csv", PerSplitCsv(results));
   bool selection = false;
   for (const ModelResult& m : results.models) selection |= m.full_selection != nullptr;
   if (selection) run->WriteFile("selection.csv", SelectionCsv(results));
+  bool map = false, spectrum = false;
+  for (const ModelResult& m : results.models) {
+    map |= m.full_map != nullptr || !m.maps.empty();
+    spectrum |= m.spectrum.max_order > 0;
+  }
+  if (map) run->WriteFile("map.csv", MapCsv(results));
+  if (spectrum) run->WriteFile("spectrum.csv", SpectrumCsv(results));
   if (!results.variants.empty()) run->WriteFile("predictions.csv", PredictionsCsv(results));
   JsonValue tuning_log = JsonValue::Array();
   for (const VariantResult& v : results.variants) {

@@ -33,6 +33,9 @@ void AddHeldOut(const StudyInputs& in, const std::vector<GeometricFit>& geometri
     if (stage.selection() != nullptr) {
       r->selections.push_back(std::make_shared<const TermSelectionResult>(*stage.selection()));
     }
+    if (stage.map() != nullptr) {
+      r->maps.push_back(std::make_shared<const JointMapResult>(*stage.map()));
+    }
   }
 }
 
@@ -97,6 +100,12 @@ ModelResult EvaluateModel(const ExperimentConfig& config, int m, const StudyInpu
       test = std::make_unique<PoseDataset>(in.data.Subset(in.splits.front().test));
     }
     r.fit_summary = full.ToJson(train, test.get());
+    if (full.map() != nullptr) {
+      r.full_map = std::make_shared<const JointMapResult>(*full.map());
+      r.spectrum = full.map()->spectrum;
+    } else {
+      r.spectrum = ComputeResidualSpectrum(model, full.parameters(), full.InBase(train));
+    }
   }
   if (!r.outliers.empty()) {
     r.warnings.push_back(std::to_string(r.outliers.size()) + " outlier pose(s) on all training "

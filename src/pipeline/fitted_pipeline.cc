@@ -15,11 +15,7 @@ FittedPipeline FittedPipeline::FitWithGeometry(const PipelineConfig& config,
                                                const EnhancedSet* extra) {
   FittedPipeline fitted;
   fitted.config_ = config;
-  if (const TermSelectionResult* selection = geometry.selection()) {
-    fitted.config_.calibration.terms = selection->terms;
-    fitted.config_.calibration.calibrator.prior.weight = selection->prior_weight;
-    fitted.config_.calibration.selection = TermSelectionOptions();
-  }
+  fitted.config_.calibration = geometry.resolved();
   fitted.geometry_ = std::move(geometry);
   const std::vector<long long>& rejected = fitted.geometry_.rejected();
   std::vector<int> rows;

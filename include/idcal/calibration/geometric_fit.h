@@ -15,6 +15,8 @@
 //     4. term selection (calibration.selection), nested in the training poses
 //     5. the solve (Calibrate), the too-few-poses rule (calibration.rank_check)
 //     6. outliers: reported always; with calibration.reject_outliers dropped and refitted
+//     7. the joint error map (calibration.map, joint_map.h) on the kept poses: its orders and
+//        weight by inner CV, its coefficients by a second linear stage or a joint solve
 //
 // The Summary carries what each step did (the solve and its identifiability, the registration,
 // the selection, the outliers and rejected poses, the warnings); ToJson writes it with the error
@@ -33,6 +35,7 @@
 
 #include "idcal/calibration/calibrator.h"
 #include "idcal/calibration/geometry_options.h"
+#include "idcal/calibration/joint_map.h"
 #include "idcal/calibration/registration.h"
 #include "idcal/calibration/term_selection.h"
 #include "idcal/core/json_writer.h"
@@ -73,6 +76,8 @@ struct GeometricFitSummary {
   std::shared_ptr<const Registration> registration;
   // Null unless a term selection ran (calibration.selection); the model has its terms.
   std::shared_ptr<const TermSelectionResult> selection;
+  // Null unless a joint error map was chosen (calibration.map); the model has its terms.
+  std::shared_ptr<const JointMapResult> map;
   // Training poses beyond calibration.outlier_threshold after the calibration (largest z
   // first), the rejected ones included.
   std::vector<PoseOutlier> outliers;
@@ -132,13 +137,23 @@ class GeometricFit {
   const std::vector<PoseOutlier>& outliers() const { return summary_.outliers; }
   const std::vector<long long>& rejected() const { return summary_.rejected; }
   const TermSelectionResult* selection() const { return summary_.selection.get(); }
+  const JointMapResult* map() const { return summary_.map.get(); }
+  // The geometry as fitted: the selected terms and the map's terms in calibration.terms (with the
+  // prior weight they were solved with), no selection, no map to choose. What a bundle stores:
+  // FromParameters rebuilds this model.
+  const GeometryOptions& resolved() const { return resolved_; }
   const Registration* registration() const { return summary_.registration.get(); }
   const std::vector<std::string>& warnings() const { return summary_.warnings; }
 
  private:
   static GeometricFit Run(const Options& options, const PoseDataset& train, bool calibrate);
 
+  // Step 7 on the kept training poses (base frame).
+  void FitJointMap(const RobotGeometry& robot, const MeasurementLayout& layout,
+                   const PoseDataset& base_train, GeometryOptions* geometry);
+
   Options options_;
+  GeometryOptions resolved_;
   std::shared_ptr<const KinematicModel> model_, nominal_model_;
   Eigen::VectorXd params_;
   Summary summary_;

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "idcal/calibration/calibrator.h"
+#include "idcal/calibration/joint_map.h"
 #include "idcal/calibration/term_selection.h"
 #include "idcal/core/fields.h"
 #include "idcal/kinematics/error_terms.h"
@@ -71,6 +72,8 @@ struct GeometryOptions {
   // Greedy choice of further terms (and of the prior's weight) by inner CV on each training
   // part (term_selection.h).
   TermSelectionOptions selection;
+  // A joint error map chosen by inner CV after the geometric solve (joint_map.h).
+  JointMapOptions map;
   CalibratorOptions calibrator;
   // The robot description `robot` names, once loaded (robot files are read where configs are
   // read; a bundle stores it). Not a config key.
