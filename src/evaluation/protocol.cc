@@ -301,6 +301,7 @@ ProtocolResult RunProtocol(const PoseDataset& data, const std::vector<TrainTestS
             : FittedPipeline::Fit(split_config, train);
     out.prediction = fitted.Predict(test);
     out.training_rows = fitted.training_rows();
+    out.stacking = fitted.stacking();
     const Eigen::MatrixXd target = fitted.geometry().Residuals(test);
     out.measured = fitted.geometry().InBase(test).measured;
     out.nominal_positions = fitted.geometry().NominalPositions(test);

@@ -136,6 +136,29 @@ JsonValue MapJson(const ModelResult& m) {
   return out;
 }
 
+// learner.stacking: auto's decisions over the splits (null when it never ran): in how many the
+// learner was kept, and the inner CV errors with and without it.
+JsonValue StackingJson(const ProtocolResult& result) {
+  std::vector<double> with, without;
+  int kept = 0;
+  JsonValue per_split = JsonValue::Array();
+  for (const SplitOutcome& s : result.splits) {
+    if (!s.stacking.evaluated) continue;
+    kept += s.stacking.kept ? 1 : 0;
+    with.push_back(s.stacking.cv_learner_mm);
+    without.push_back(s.stacking.cv_geometry_mm);
+    per_split.Push(s.stacking.kept);
+  }
+  if (with.empty()) return JsonValue();
+  JsonValue out = JsonValue::Object();
+  out.Set("kept", kept);
+  out.Set("evaluated", static_cast<int>(with.size()));
+  out.Set("kept_per_split", per_split);
+  out.Set("cv_learner_mean_mm", Summarize(with).mean);
+  out.Set("cv_geometry_mean_mm", Summarize(without).mean);
+  return out;
+}
+
 JsonValue CalibrationJson(const ModelResult& m) {
   JsonValue entry = JsonValue::Object();
   entry.Set("model", m.model);
@@ -218,6 +241,9 @@ JsonValue MetricsJson(const ExperimentResults& results) {
       JsonValue chosen = JsonValue::Array();
       for (const SplitOutcome& s : v.result.splits) chosen.Push(ParamsJson(s.tuned));
       entry.Set("tuned_params", chosen);
+    }
+    if (const JsonValue stacking = StackingJson(v.result); !stacking.IsNull()) {
+      entry.Set("stacking", stacking);
     }
     learners.Push(entry);
   }

@@ -4,6 +4,8 @@
 #include <utility>
 #include <vector>
 
+#include "idcal/data/split.h"
+
 namespace idcal {
 
 FittedPipeline FittedPipeline::Fit(const PipelineConfig& config, const PoseDataset& train) {
@@ -25,9 +27,42 @@ FittedPipeline FittedPipeline::FitWithGeometry(const PipelineConfig& config,
     }
   }
   const PoseDataset learn = rejected.empty() ? train : train.Subset(rows);
-  fitted.learner_ = LearnerStage::Fit(config, LearnerStage::Features(config, learn),
-                                      fitted.geometry_.Residuals(learn), extra);
+  const Eigen::MatrixXd X = LearnerStage::Features(config, learn);
+  const Eigen::MatrixXd Y = fitted.geometry_.Residuals(learn);
+  if (config.learner.stacking == StackingMode::kAuto) {
+    fitted.stacking_ = StackingByCv(config, X, Y);
+    fitted.config_.learner.stacking =
+        fitted.stacking_.kept ? StackingMode::kKeep : StackingMode::kDrop;
+  }
+  fitted.learner_ = fitted.config_.learner.stacking == StackingMode::kDrop
+                        ? LearnerStage::Dropped(static_cast<int>(Y.cols()))
+                        : LearnerStage::Fit(config, X, Y, extra);
   return fitted;
+}
+
+StackingGate FittedPipeline::StackingByCv(const PipelineConfig& config, const Eigen::MatrixXd& X,
+                                          const Eigen::MatrixXd& Y) {
+  StackingGate gate;
+  gate.evaluated = true;
+  const int folds = config.learner.stacking_folds;
+  if (X.rows() < 2 * folds) {
+    // Too few poses to tell: the learner is kept (as with stacking: keep).
+    gate.evaluated = false;
+    return gate;
+  }
+  double with = 0.0, without = 0.0;
+  for (const TrainTestSplit& fold : KFoldSplits(static_cast<int>(X.rows()), folds, true, config.seed)) {
+    const LearnerStage stage =
+        LearnerStage::Fit(config, X(fold.train, Eigen::all), Y(fold.train, Eigen::all));
+    const Eigen::MatrixXd held = Y(fold.test, Eigen::all);
+    with += (held - stage.Predict(X(fold.test, Eigen::all))).rowwise().norm().sum();
+    without += held.rowwise().norm().sum();
+  }
+  const double n = static_cast<double>(X.rows());
+  gate.cv_learner_mm = with / n;
+  gate.cv_geometry_mm = without / n;
+  gate.kept = gate.cv_learner_mm < gate.cv_geometry_mm;
+  return gate;
 }
 
 Eigen::MatrixXd FittedPipeline::Features(const PoseDataset& data) const {

@@ -1,5 +1,6 @@
 #include "idcal/pipeline/learner_stage.h"
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -9,6 +10,38 @@
 #include "idcal/regression/regressor_factory.h"
 
 namespace idcal {
+namespace {
+
+// The residual of a dropped learner: 0 on every axis.
+class ZeroResidual final : public Regressor {
+ public:
+  explicit ZeroResidual(int num_axes) : num_axes_(num_axes) {}
+  void Train(const Eigen::MatrixXd& X, const Eigen::MatrixXd&, const Eigen::VectorXd&) override {
+    num_inputs_ = static_cast<int>(X.cols());
+  }
+  Eigen::MatrixXd Predict(const Eigen::MatrixXd& X) const override {
+    return Eigen::MatrixXd::Zero(X.rows(), num_axes_);
+  }
+  std::string Name() const override { return "none (dropped by stacking)"; }
+  std::unique_ptr<Regressor> Clone() const override {
+    return std::make_unique<ZeroResidual>(num_axes_);
+  }
+  bool IsTrained() const override { return true; }
+  int NumInputs() const override { return num_inputs_; }
+  int NumOutputs() const override { return num_axes_; }
+
+ private:
+  int num_axes_ = 3, num_inputs_ = 0;
+};
+
+}  // namespace
+
+LearnerStage LearnerStage::Dropped(int num_axes) {
+  LearnerStage stage;
+  stage.learner_ = std::make_shared<ZeroResidual>(num_axes);
+  stage.dropped_ = true;
+  return stage;
+}
 
 std::unique_ptr<Regressor> LearnerStage::MakeLearner(const PipelineConfig& config, int num_axes) {
   const LearnerSpec& learner = config.learner;

@@ -12,6 +12,12 @@ void DiffusionStage::DeclareFields(FieldVisitor* v) {
   options.DeclareFields(v);
 }
 
+const EnumNames<StackingMode>& StackingModeNames() {
+  static const EnumNames<StackingMode> names = {
+      {StackingMode::kKeep, "keep"}, {StackingMode::kAuto, "auto"}, {StackingMode::kDrop, "drop"}};
+  return names;
+}
+
 void LearnerSpec::DeclareFields(FieldVisitor* v) {
   v->Visit(Field("name", "learner name; see the learner parameters below")
                .Choices(RegressorNames())
@@ -23,6 +29,13 @@ void LearnerSpec::DeclareFields(FieldVisitor* v) {
                .Check(CheckFeatureName, "q, extra:<column>")
                .MinItems(1),
            &features);
+  VisitEnum(v,
+            Field("stacking", "keep = add the learner's residual to the geometry; auto = only when "
+                              "the learner's inner CV on the training part beats the geometry "
+                              "alone (else the pipeline is the geometry alone); drop = never"),
+            StackingModeNames(), &stacking);
+  v->Visit(Field("stacking_folds", "folds of stacking: auto's inner CV").Range(2, 50),
+           &stacking_folds);
   v->Rest(Field("<parameter>", "every other key is a parameter of the learner (see below)"),
           &params);
 }

@@ -3,6 +3,10 @@
 #include <gtest/gtest.h>
 
 #include "idcal/core/error.h"
+#include "idcal/kinematics/error_terms.h"
+#include "idcal/kinematics/model_factory.h"
+#include "idcal/kinematics/robot_geometry.h"
+#include "idcal/kinematics/synthetic_robot.h"
 #include "idcal/data/split.h"
 #include "idcal/evaluation/protocol.h"
 #include "idcal/pipeline/fitted_pipeline.h"
@@ -112,6 +116,61 @@ TEST(LearnerStage, LeakyAndCleanPathsDifferOnlyInGeometryAndSet) {
       config, train, GeometricFit::Fit(config.Geometry(), train), nullptr);
   EXPECT_EQ(clean.splits[0].prediction.compensated, own.Predict(test).compensated);
   EXPECT_NE(clean.splits[0].prediction.compensated, leaky.splits[0].prediction.compensated);
+}
+
+// stacking: auto keeps a learner whose inner CV beats the geometry alone (a smooth error the
+// geometry cannot express: a twice-per-revolution error of joint 2) and drops one that fits
+// noise (an exact geometry): the pipeline is then the geometry, its residual exactly 0, and the
+// fitted configuration records keep or drop.
+TEST(Stacking, AutoKeepsALearnerThatHelpsAndDropsOneThatFitsNoise) {
+  const RobotGeometry robot = RobotPreset("ur10e");
+  ErrorTermSpec gear;
+  gear.kind = "harmonics";
+  gear.joints = {2};
+  gear.orders = {2};
+  const auto make = [&](bool with_gear) {
+    std::vector<std::unique_ptr<JointErrorTerm>> terms;
+    if (with_gear) terms.push_back(CreateErrorTerm(gear, robot));
+    return WithErrorTerms(CreateKinematicModel("mcpc", robot), std::move(terms));
+  };
+  PipelineConfig config;
+  config.calibration.model = "mcpc";
+  config.calibration.robot = "ur10e";
+  config.calibration.calibrator.compute_covariance = false;
+  config.diffusion.enabled = false;
+  config.learner.name = "gbdt";
+  config.learner.params = {{"n_estimators", 60LL}};
+  config.learner.stacking = StackingMode::kAuto;
+  const Eigen::MatrixXd q = RandomJointAngles(150, 6, -3.0, 3.0, 7);
+  for (bool with_gear : {true, false}) {
+    const auto truth = make(with_gear);
+    Eigen::VectorXd params = truth->NominalParameters();
+    if (with_gear) params.tail(2) << 2e-3, -1.5e-3;
+    const PoseDataset data = MeasureSyntheticPoses(*truth, params, q, 0.02, 11);
+    const FittedPipeline fitted = FittedPipeline::Fit(config, data);
+    ASSERT_TRUE(fitted.stacking().evaluated);
+    EXPECT_EQ(fitted.stacking().kept, with_gear)
+        << fitted.stacking().cv_learner_mm << " vs " << fitted.stacking().cv_geometry_mm;
+    EXPECT_EQ(fitted.config().learner.stacking,
+              with_gear ? StackingMode::kKeep : StackingMode::kDrop);
+    EXPECT_EQ(fitted.learner_stage().dropped(), !with_gear);
+    const PipelinePrediction p = fitted.Predict(data);
+    if (with_gear) {
+      EXPECT_GT(p.residual.cwiseAbs().maxCoeff(), 0.1);
+      EXPECT_LT(fitted.stacking().cv_learner_mm, 0.95 * fitted.stacking().cv_geometry_mm);
+    } else {
+      EXPECT_EQ(p.residual, Eigen::MatrixXd::Zero(data.NumPoses(), 3));
+      EXPECT_EQ(p.compensated, p.geometric);
+    }
+    // The recorded decision is what the configuration fits again (a bundle): no second CV.
+    const FittedPipeline again = FittedPipeline::Fit(fitted.config(), data);
+    EXPECT_FALSE(again.stacking().evaluated);
+    EXPECT_EQ(again.Predict(data).compensated, p.compensated);
+  }
+  // drop: the geometry alone, whatever the data.
+  config.learner.stacking = StackingMode::kDrop;
+  const PoseDataset data = MeasureSyntheticPoses(*make(false), make(false)->NominalParameters(), q, 0.02, 11);
+  EXPECT_TRUE(FittedPipeline::Fit(config, data).learner_stage().dropped());
 }
 
 }  // namespace

@@ -90,6 +90,7 @@ struct SplitOutcome {
   Eigen::MatrixXd nominal_positions;  // n x 3, the uncompensated robot (NominalPositions)
   ParamMap tuned;  // the tuned setting of this split (empty when not tuned)
   TuningSummary tuning;  // every evaluation of this split's inner tuning (empty when not tuned)
+  StackingGate stacking;  // learner.stacking: auto's decision (not evaluated otherwise)
 };
 
 struct ProtocolResult {

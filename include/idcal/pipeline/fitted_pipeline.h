@@ -30,6 +30,14 @@ struct PipelinePrediction {
   Eigen::MatrixXd compensated;  // n x 3: geometric + residual
 };
 
+// What stacking: auto decided (learner.stacking).
+struct StackingGate {
+  bool evaluated = false;  // auto ran
+  bool kept = true;
+  double cv_learner_mm = 0;   // inner CV mean position error with the learner's residual
+  double cv_geometry_mm = 0;  // the same folds' held-out poses, geometry alone
+};
+
 class FittedPipeline {
  public:
   // Fits both stages on `train` only. Throws InputError on bad configuration or data that the
@@ -49,20 +57,26 @@ class FittedPipeline {
   Eigen::MatrixXd Features(const PoseDataset& data) const;
 
   // The configuration as fitted: a term selection's choice replaces calibration.selection by
-  // the terms and prior weight it chose (what a bundle stores and re-creates).
+  // the terms and prior weight it chose, a joint map's by its terms, stacking: auto by keep or
+  // drop (what a bundle stores and re-creates).
   const PipelineConfig& config() const { return config_; }
   const GeometricFit& geometry() const { return geometry_; }
   const LearnerStage& learner_stage() const { return learner_; }
   const Regressor& learner() const { return learner_.learner(); }
   // Rows the learner was trained on (real + virtual).
   int training_rows() const { return learner_.training_rows(); }
+  const StackingGate& stacking() const { return stacking_; }
 
  private:
   FittedPipeline() = default;
+  // stacking: auto's inner CV on the training part's features X and residuals Y.
+  static StackingGate StackingByCv(const PipelineConfig& config, const Eigen::MatrixXd& X,
+                                   const Eigen::MatrixXd& Y);
 
   PipelineConfig config_;
   GeometricFit geometry_;
   LearnerStage learner_;
+  StackingGate stacking_;
 };
 
 }  // namespace idcal

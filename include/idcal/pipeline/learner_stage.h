@@ -30,6 +30,10 @@ class LearnerStage {
   static LearnerStage Fit(const PipelineConfig& config, const Eigen::MatrixXd& X,
                           const Eigen::MatrixXd& Y, const EnhancedSet* extra = nullptr);
 
+  // A stage whose residual is 0 on `num_axes` axes: a learner dropped by stacking (drop, or auto
+  // when its inner CV did not beat the geometry alone).
+  static LearnerStage Dropped(int num_axes);
+
   // The learner's input features of `data` (config.learner.features).
   static Eigen::MatrixXd Features(const PipelineConfig& config, const PoseDataset& data);
   // The untrained learner: per-axis copies of CreateRegressor(learner.name, learner.params), or
@@ -41,10 +45,12 @@ class LearnerStage {
   const Regressor& learner() const { return *learner_; }
   // Rows the learner was trained on (real + virtual).
   int training_rows() const { return training_rows_; }
+  bool dropped() const { return dropped_; }
 
  private:
   std::shared_ptr<Regressor> learner_;
   int training_rows_ = 0;
+  bool dropped_ = false;
 };
 
 }  // namespace idcal

@@ -31,11 +31,21 @@ struct DiffusionStage {
   void DeclareFields(FieldVisitor* v);
 };
 
+// Whether a learner's predicted residual is added to the geometry (stacking on the geometric
+// stage, a joint error map included): always (keep), never (drop: the pipeline is the geometry
+// alone), or auto: only when the learner's inner CV on the training part (stacking_folds folds,
+// ID-DE inside each fold as configured) has a lower mean position error than the geometry alone.
+// A fitted pipeline records auto's outcome as keep or drop.
+enum class StackingMode { kKeep, kAuto, kDrop };
+const EnumNames<StackingMode>& StackingModeNames();
+
 // One residual learner: a factory name, its input features and its own parameters (every other
 // key of the entry). YAML: an entry of `learners`, or the pipeline's `learner` section.
 struct LearnerSpec {
   std::string name = "gbdt";
   std::vector<std::string> features = {"q"};
+  StackingMode stacking = StackingMode::kKeep;
+  int stacking_folds = 5;
   ParamMap params;
 
   void DeclareFields(FieldVisitor* v);
