@@ -2,7 +2,10 @@
 
 #include <chrono>
 #include <cmath>
+#include <map>
+#include <memory>
 #include <mutex>
+#include <string>
 
 #include "idcal/core/error.h"
 #include "idcal/core/parallel.h"
@@ -43,15 +46,45 @@ std::vector<InnerFold> MakeInnerFolds(const PipelineConfig& config,
   return out;
 }
 
+// The inner folds of the settings a tuner tried that change the geometric stage (or the
+// features), made once per distinct geometry: a grid over calibration.map.enabled x 24 learner
+// settings fits 2 x 5 fold geometries, not 48 x 5.
+class InnerFoldCache {
+ public:
+  explicit InnerFoldCache(const std::vector<InnerSplit>& splits) : splits_(splits) {}
+
+  std::shared_ptr<const std::vector<InnerFold>> Get(const PipelineConfig& config) {
+    PipelineConfig key_config = config;  // what the folds depend on
+    key_config.learner = LearnerSpec();
+    key_config.learner.features = config.learner.features;
+    key_config.diffusion = DiffusionStage();
+    key_config.axis_params.clear();
+    const std::string key = ToJsonText(key_config.ToTree(), 0);
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      const auto it = folds_.find(key);
+      if (it != folds_.end()) return it->second;
+    }
+    auto made = std::make_shared<const std::vector<InnerFold>>(MakeInnerFolds(config, splits_));
+    std::lock_guard<std::mutex> lock(mutex_);
+    return folds_.emplace(key, made).first->second;  // (a concurrent maker's copy is the same)
+  }
+
+ private:
+  const std::vector<InnerSplit>& splits_;
+  std::mutex mutex_;
+  std::map<std::string, std::shared_ptr<const std::vector<InnerFold>>> folds_;
+};
+
 // Inner-CV mean squared error per axis of `config` (the setting already applied); the folds are
-// re-made when the setting changes the geometric stage.
+// those of the base configuration, or (when the setting changes the geometric stage or the
+// features) the cache's.
 Eigen::VectorXd CrossValidatedMse(const PipelineConfig& base, const PipelineConfig& config,
-                                  const std::vector<InnerSplit>& splits,
-                                  const std::vector<InnerFold>& base_folds) {
-  std::vector<InnerFold> own;
+                                  InnerFoldCache* cache, const std::vector<InnerFold>& base_folds) {
+  std::shared_ptr<const std::vector<InnerFold>> own;
   const bool same = base.SameGeometry(config) && base.learner.features == config.learner.features;
-  if (!same) own = MakeInnerFolds(config, splits);
-  const std::vector<InnerFold>& folds = same ? base_folds : own;
+  if (!same) own = cache->Get(config);
+  const std::vector<InnerFold>& folds = same ? base_folds : *own;
   Eigen::VectorXd mse = Eigen::VectorXd::Zero(folds.front().Y_train.cols());
   for (const InnerFold& fold : folds) {
     const LearnerStage learner = LearnerStage::Fit(config, fold.X_train, fold.Y_train);
@@ -127,8 +160,9 @@ TunedPipeline TunePipeline(const PipelineConfig& config, const TuningOptions& tu
   if (tuning.method == TuningMethod::kNone) return out;
   const std::vector<InnerSplit> splits = MakeInnerSplits(train, tuning.inner_folds, seed);
   const std::vector<InnerFold> folds = MakeInnerFolds(config, splits);
+  InnerFoldCache cache(splits);
   const auto objective = [&](const ParamMap& p) {
-    return CrossValidatedMse(config, config.With(p), splits, folds).mean();
+    return CrossValidatedMse(config, config.With(p), &cache, folds).mean();
   };
   if (tuning.method == TuningMethod::kNlopt) {
     if (tuning.per_axis) throw InputError("tuning: per-axis tuning needs method grid");
@@ -149,7 +183,7 @@ TunedPipeline TunePipeline(const PipelineConfig& config, const TuningOptions& tu
       evaluations[i] = EvaluatePoint(
           points[i],
           [&](const ParamMap& p) {
-            per_axis[i] = CrossValidatedMse(config, config.With(p), splits, folds);
+            per_axis[i] = CrossValidatedMse(config, config.With(p), &cache, folds);
             return per_axis[i].mean();
           },
           "grid");

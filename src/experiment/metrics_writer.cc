@@ -18,12 +18,14 @@ std::vector<double> Field(const std::vector<ErrorStats>& stats, double ErrorStat
   return out;
 }
 
-// {"test": {mean_mm, mean_mm_std, max_mm, max_mm_std, rms_mm, rms_mm_std}} over the splits.
+// {"test": {mean_mm, mean_mm_std, max_mm, max_mm_std, rms_mm, rms_mm_std, p95_mm, p95_mm_std}}
+// over the splits.
 JsonValue SplitStatsJson(const std::vector<ErrorStats>& per_split) {
   JsonValue test = JsonValue::Object();
   for (const auto& [key, field] : {std::pair<const char*, double ErrorStats::*>{"mean_mm", &ErrorStats::mean_mm},
                                    {"max_mm", &ErrorStats::max_mm},
-                                   {"rms_mm", &ErrorStats::rms_mm}}) {
+                                   {"rms_mm", &ErrorStats::rms_mm},
+                                   {"p95_mm", &ErrorStats::p95_mm}}) {
     const MeanStd s = Summarize(Field(per_split, field));
     test.Set(key, s.mean);
     test.Set(std::string(key) + "_std", s.std);
