@@ -1,4 +1,5 @@
 // `idcal fit`, `idcal predict`, `idcal compensate`, `idcal export`: carry a calibration to the robot.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -152,9 +153,12 @@ NumericColumns ReadJointTable(const std::string& path, const CompensationModel& 
 
 int RunFit(const std::vector<std::string>& input, std::ostream& out) {
   FlagSet flags("fit",
-                "Fits the configured pipeline (calibration, ID-DE, the first learner) on every pose\n"
-                "of data.train (and data.test when given; no split) and saves a model bundle.");
+                "Fits the configured pipeline (calibration, ID-DE, the first learner or the one\n"
+                "--learner names) on every pose of data.train (and data.test when given; no\n"
+                "split) and saves a model bundle.");
   flags.Add({"out", "DIR", "new model directory", "", true})
+      .Add({"learner", "LABEL", "the entry of `learners` to fit, by label (default: the first)",
+            ""})
       .Add({"force", "", "replace DIR if it is not empty", ""})
       .Add({"set", "KEY=VALUE", "override a config key (repeatable)", ""});
   std::vector<std::string> rest = input;
@@ -167,7 +171,18 @@ int RunFit(const std::vector<std::string>& input, std::ostream& out) {
     return kExitOk;
   }
   if (config_path.empty()) throw InputError("idcal fit: no config file given (see --help)");
-  const ExperimentConfig config = LoadExperimentConfig(config_path, overrides);
+  ExperimentConfig config = LoadExperimentConfig(config_path, overrides);
+  if (const std::string label = flags.Get("learner"); !label.empty()) {
+    const auto it = std::find_if(config.learners.begin(), config.learners.end(),
+                                 [&](const LearnerSpec& l) { return l.Label() == label; });
+    if (it == config.learners.end()) {
+      std::string labels;
+      for (const LearnerSpec& l : config.learners) labels += (labels.empty() ? "" : ", ") + l.Label();
+      throw InputError(config_path, 0, "--learner",
+                       "no learner labelled '" + label + "' (learners: " + labels + ")");
+    }
+    std::rotate(config.learners.begin(), it, it + 1);  // the chosen entry first
+  }
   ExperimentTables tables = LoadExperimentTables(config);
   PoseDataset data = std::move(tables.train);
   if (tables.test) data = PoseDataset::Concatenate(data, *tables.test);

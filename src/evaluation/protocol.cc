@@ -121,8 +121,8 @@ void TuningOptions::DeclareFields(FieldVisitor* v) {
                              "(learner keys only)"),
            &per_axis);
   v->Visit(Field("inner_folds", "folds of the inner cross-validation").Range(2, 50), &inner_folds);
-  v->Visit(Field("learners", "learners to tune (empty = every configured learner)")
-               .Choices(RegressorNames())
+  v->Visit(Field("learners", "learners to tune, by label or learner name (empty = every "
+                             "configured learner)")
                .Nullable(),
            &learners);
   v->Visit(Field("grid", "grid search: {tuned key: [values]}; a tuned key is a key of the "

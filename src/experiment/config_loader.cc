@@ -127,21 +127,23 @@ void CheckAcrossKeys(const ExperimentConfig& config) {
   }
   std::string configured;
   for (size_t i = 0; i < config.learners.size(); ++i) {
-    const std::string& name = config.learners[i].name;
+    const std::string& name = config.learners[i].Label();
     configured += (configured.empty() ? "" : ", ") + name;
     for (size_t j = 0; j < i; ++j) {
-      if (config.learners[j].name != name) continue;
+      if (config.learners[j].Label() != name) continue;
       const auto first = config.locations.find("learners[" + std::to_string(j) + "]");
       config.Fail("learners[" + std::to_string(i) + "]",
                   "learner '" + name + "' is listed twice (first at line " +
                       std::to_string(first == config.locations.end() ? 0 : first->second.line) +
-                      ")");
+                      "): give each entry its own `label`");
     }
   }
   const TuningOptions& tuning = config.tuning;
   for (const std::string& name : tuning.learners) {
     bool found = false;
-    for (const LearnerSpec& entry : config.learners) found = found || entry.name == name;
+    for (const LearnerSpec& entry : config.learners) {
+      found = found || entry.name == name || entry.Label() == name;
+    }
     if (!found) {
       config.Fail("tuning.learners", "learner '" + name +
                                          "' is not among the configured learners (" + configured +

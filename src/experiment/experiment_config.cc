@@ -150,11 +150,11 @@ PipelineConfig ExperimentConfig::Pipeline(int model, int learner) const {
   return p;
 }
 
-bool ExperimentConfig::TunesLearner(const std::string& name) const {
+bool ExperimentConfig::TunesLearner(const LearnerSpec& learner) const {
   if (tuning.method == TuningMethod::kNone) return false;
   if (tuning.learners.empty()) return true;
   for (const std::string& n : tuning.learners) {
-    if (n == name) return true;
+    if (n == learner.name || n == learner.Label()) return true;
   }
   return false;
 }

@@ -141,16 +141,16 @@ void EvaluateLearners(const ExperimentConfig& config, int m, const StudyInputs& 
     PipelineConfig none = p;
     none.diffusion.enabled = false;
     results->variants.push_back(
-        {model, p.learner.name, Variant::kNone, false, RunProtocol(in.data, in.splits, none, protocol)});
+        {model, p.learner.Label(), Variant::kNone, false, RunProtocol(in.data, in.splits, none, protocol)});
     if (p.diffusion.enabled) {
       results->variants.push_back(
-          {model, p.learner.name, Variant::kIdde, true, RunProtocol(in.data, in.splits, p, protocol)});
+          {model, p.learner.Label(), Variant::kIdde, true, RunProtocol(in.data, in.splits, p, protocol)});
     }
-    if (config.TunesLearner(p.learner.name)) {
+    if (config.TunesLearner(p.learner)) {
       ProtocolOptions tuned = protocol;
       tuned.tuning = config.tuning;
       tuned.tuning.num_threads = 1;
-      results->variants.push_back({model, p.learner.name, Variant::kTuned, p.diffusion.enabled,
+      results->variants.push_back({model, p.learner.Label(), Variant::kTuned, p.diffusion.enabled,
                                    RunProtocol(in.data, in.splits, p, tuned)});
     }
     if (config.outputs.leaky_ablation && p.diffusion.enabled) {
@@ -158,7 +158,7 @@ void EvaluateLearners(const ExperimentConfig& config, int m, const StudyInputs& 
       leaky.leaky = true;
       leaky.geometries = nullptr;
       results->variants.push_back(
-          {model, p.learner.name, Variant::kLeaky, true, RunProtocol(in.data, in.splits, p, leaky)});
+          {model, p.learner.Label(), Variant::kLeaky, true, RunProtocol(in.data, in.splits, p, leaky)});
     }
   }
 }

@@ -40,10 +40,10 @@ class TransferStudy final : public Study {
       for (size_t l = 0; l < config.learners.size(); ++l) {
         const PipelineConfig p = config.Pipeline(static_cast<int>(m), static_cast<int>(l));
         if (context->progress != nullptr) {
-          *context->progress << "transfer: " << p.calibration.model << " + " << p.learner.name
+          *context->progress << "transfer: " << p.calibration.model << " + " << p.learner.Label()
                              << "\n";
         }
-        results->transfer.push_back({config.models[m], p.learner.name,
+        results->transfer.push_back({config.models[m], p.learner.Label(),
                                      EvaluateTransfer(p, in.data, *in.transfer_target, transfer)});
       }
     }

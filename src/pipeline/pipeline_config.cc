@@ -23,6 +23,11 @@ void LearnerSpec::DeclareFields(FieldVisitor* v) {
                .Choices(RegressorNames())
                .Required(),
            &name);
+  v->Visit(Field("label", "the entry's name in tables, figures, paired tests, tuning.learners and "
+                          "`idcal fit --learner` (empty = the learner name); unique among the "
+                          "learners")
+               .Nullable(),
+           &label);
   v->Visit(Field("features", "input features of the learner, concatenated in this order: q (the "
                              "joint angles), extra:COLUMN (an extra numeric column of the poses, "
                              "e.g. extra:temperature)")

@@ -280,7 +280,28 @@ TEST(ConfigLoader, UnknownLearnerListsTheRegressors) {
                    {"'boost'", all});
   ExpectParseError("learners:\n  - {C: 1}\n", 2, "learners[0]", {"missing required key 'name'"});
   ExpectParseError("learners:\n  - {name: svr}\n  - {name: svr}\n", 3, "learners[1]",
-                   {"listed twice", "line 2"});
+                   {"listed twice", "line 2", "label"});
+}
+
+// The same learner twice under two labels (two settings compared on the same splits); a label
+// must be unique (a label equal to another entry's name too); tuning.learners takes labels.
+TEST(ConfigLoader, LearnerLabelsNameEntries) {
+  const ExperimentConfig c = Parse(
+      "learners:\n  - {name: svr}\n  - {name: svr, label: svr_wide, C: 10}\n"
+      "tuning: {method: grid, learners: [svr_wide], grid: {learner.epsilon: [0.1, 0.2]}}\n");
+  ASSERT_EQ(c.learners.size(), 2u);
+  EXPECT_EQ(c.learners[0].Label(), "svr");
+  EXPECT_EQ(c.learners[1].Label(), "svr_wide");
+  EXPECT_EQ(c.learners[1].name, "svr");
+  EXPECT_FALSE(c.TunesLearner(c.learners[0]));
+  EXPECT_TRUE(c.TunesLearner(c.learners[1]));
+  ExpectParseError("learners:\n  - {name: gbdt, label: a}\n  - {name: svr, label: a}\n", 3,
+                   "learners[1]", {"'a' is listed twice"});
+  ExpectParseError("learners:\n  - {name: gbdt, label: svr}\n  - {name: svr}\n", 3, "learners[1]",
+                   {"'svr' is listed twice"});
+  ExpectParseError("learners:\n  - {name: gbdt}\ntuning: {method: grid, learners: [other], grid: "
+                   "{learner.max_depth: [1]}}\n",
+                   3, "tuning.learners", {"'other' is not among the configured learners (gbdt)"});
 }
 
 TEST(ConfigLoader, BadLearnerParametersCarryTheEntrysLine) {
@@ -456,7 +477,7 @@ TEST(ConfigLoader, ResolvedYamlReadsBackToTheSameConfig) {
   }
   const std::string resolved = ResolvedConfigYaml(Parse(""));
   EXPECT_NE(resolved.find("test: null"), std::string::npos) << resolved;
-  EXPECT_NE(resolved.find("learners:\n  - {name: gbdt, features: [q]"), std::string::npos)
+  EXPECT_NE(resolved.find("learners:\n  - {name: gbdt, label: null, features: [q]"), std::string::npos)
       << resolved;
 }
 

@@ -111,8 +111,9 @@ struct ExperimentConfig {
   // The single pipeline of models[model] and learners[learner] (learner -1: the default learner,
   // for calibration-only experiments).
   PipelineConfig Pipeline(int model, int learner) const;
-  // Whether the learner at this index is tuned.
-  bool TunesLearner(const std::string& name) const;
+  // Whether this entry of `learners` is tuned (tuning.learners names it by label or learner
+  // name, or is empty).
+  bool TunesLearner(const LearnerSpec& learner) const;
   // Throws the InputError of a problem with the value of `path` (its line, or its override).
   [[noreturn]] void Fail(const std::string& path, const std::string& message) const;
 };

@@ -43,12 +43,16 @@ const EnumNames<StackingMode>& StackingModeNames();
 // key of the entry). YAML: an entry of `learners`, or the pipeline's `learner` section.
 struct LearnerSpec {
   std::string name = "gbdt";
+  // Its name in tables, figures, paired tests and bundles; empty = `name`. Unique among an
+  // experiment's learners (two settings of one learner need two labels).
+  std::string label;
   std::vector<std::string> features = {"q"};
   StackingMode stacking = StackingMode::kKeep;
   int stacking_folds = 5;
   ParamMap params;
 
   void DeclareFields(FieldVisitor* v);
+  const std::string& Label() const { return label.empty() ? name : label; }
   // "" when CreateRegressor(name, params) accepts the parameters, else its message.
   std::string Check() const;
 };
