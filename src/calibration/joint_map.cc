@@ -22,6 +22,8 @@
 
 namespace idcal {
 
+const double kKeptGeometryWeight = 1e8;
+
 const EnumNames<JointMapFit>& JointMapFitNames() {
   static const EnumNames<JointMapFit> names = {
       {JointMapFit::kSecond, "second"}, {JointMapFit::kJoint, "joint"}, {JointMapFit::kAuto, "auto"}};
@@ -660,7 +662,9 @@ JointMapResult SelectJointMap(const JointMapOptions& map, const GeometryOptions&
   // fold's held-out poses: where the linearisation would mislead, this sees it), then second or
   // joint.
   result.cv_mean_second_mm = std::numeric_limits<double>::infinity();
-  for (double g : geometry_weights) {
+  std::vector<double> candidates = geometry_weights;
+  candidates.push_back(kKeptGeometryWeight);  // the geometry as solved (the map on its residual)
+  for (double g : candidates) {
     double second = 0.0;
     for (size_t f = 0; f < folds.size(); ++f) {
       second += MeanError(

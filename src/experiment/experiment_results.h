@@ -108,6 +108,10 @@ struct ExperimentResults {
   std::string Label(const VariantResult& v) const;
 };
 
+// The result that stands for each (model, learner entry), in order: tuned when tuned, else
+// ID-DE when it ran, else without diffusion (never the leaky ablation).
+std::vector<const VariantResult*> EntryResults(const ExperimentResults& results);
+
 // The first result with this model, learner and variant, or null.
 const VariantResult* FindVariant(const ExperimentResults& results, const std::string& model,
                                  const std::string& learner, Variant variant);

@@ -312,6 +312,23 @@ JsonValue MetricsJson(const ExperimentResults& results) {
     }
   }
   out.Set("paired_comparisons", comparisons);
+  // Every learner entry against the first (the configuration's recommended pipeline), each in
+  // its main variant (EntryResults), over the same splits.
+  const std::vector<const VariantResult*> entries = EntryResults(results);
+  if (entries.size() > 1) {
+    JsonValue against = JsonValue::Array();
+    for (size_t e = 1; e < entries.size(); ++e) {
+      const VariantResult& a = *entries.front();
+      const VariantResult& b = *entries[e];
+      JsonValue c = JsonValue::Object();
+      c.Set("a", results.Label(a) + " " + VariantName(a.variant));
+      c.Set("b", results.Label(b) + " " + VariantName(b.variant));
+      c.Set("compensated_mean_mm", ToJson(CompareProtocols(a.result, b.result, "compensated_mean_mm")));
+      c.Set("compensated_max_mm", ToJson(CompareProtocols(a.result, b.result, "compensated_max_mm")));
+      against.Push(c);
+    }
+    out.Set("paired_against_first", against);
+  }
   if (!results.ablation.empty()) {
     JsonValue ablation = JsonValue::Object();
     ablation.Set("learner", results.ablation_learner);

@@ -161,6 +161,32 @@ ResultTable EffectTable(const ExperimentResults& results) {
   return table;
 }
 
+// The first learner entry (the recommended pipeline) against every other, paired over the same
+// splits.
+ResultTable AgainstFirstTable(const ExperimentResults& results) {
+  const std::vector<const VariantResult*> entries = EntryResults(results);
+  const VariantResult& first = *entries.front();
+  ResultTable table("against_first", "The first learner (" + results.Label(first) + ", " +
+                                         VariantLabel(first.variant) + ") against each other "
+                                         "learner, paired over the same splits (Wilcoxon "
+                                         "signed-rank, two-sided): compensated mean error");
+  table.AddTextColumn("other learner");
+  table.AddNumberColumn("first", "mm");
+  table.AddNumberColumn("other", "mm");
+  table.AddNumberColumn("mean difference", "mm");
+  table.AddNumberColumn("splits won by the first");
+  table.AddNumberColumn("p");
+  for (size_t e = 1; e < entries.size(); ++e) {
+    const VariantResult& other = *entries[e];
+    const PairedComparison p = CompareProtocols(first.result, other.result, "compensated_mean_mm");
+    table.AddRow({TableCell::Text(results.Label(other) + " (" + VariantLabel(other.variant) + ")"),
+                  Stat(first.result, "compensated_mean_mm", 3),
+                  Stat(other.result, "compensated_mean_mm", 3), TableCell::Number(p.mean_difference, 3),
+                  TableCell::Number(p.wins_a, 0), TableCell::Number(p.wilcoxon.p_value, 4)});
+  }
+  return table;
+}
+
 ResultTable PerAxisTable(const ExperimentResults& results, const VariantResult& v) {
   ResultTable table("per_axis_errors", "Per-axis absolute position error on the test poses, " +
                                            results.Label(v) + " (" + VariantLabel(v.variant) +
@@ -476,6 +502,7 @@ std::string WriteSplitsTables(const ExperimentResults& results, RunDirectory* ru
     for (const VariantResult& v : results.variants) leaky |= v.variant == Variant::kLeaky;
     if (leaky) WriteTable(LeakyTable(results), run);
     if (FirstVariant(results, Variant::kIdde) != nullptr) WriteTable(EffectTable(results), run);
+    if (EntryResults(results).size() > 1) WriteTable(AgainstFirstTable(results), run);
     const VariantResult* main = FirstVariant(results, Variant::kIdde);
     if (main == nullptr) main = &results.variants.front();
     WriteTable(PerAxisTable(results, *main), run);

@@ -63,6 +63,22 @@ const EnumNames<Variant>& VariantNames() {
 
 const std::string& VariantName(Variant variant) { return EnumToName(VariantNames(), variant); }
 
+std::vector<const VariantResult*> EntryResults(const ExperimentResults& results) {
+  std::vector<const VariantResult*> out;
+  for (const VariantResult& v : results.variants) {
+    if (v.variant == Variant::kLeaky) continue;
+    const auto same = std::find_if(out.begin(), out.end(), [&](const VariantResult* o) {
+      return o->model == v.model && o->learner == v.learner;
+    });
+    if (same == out.end()) {
+      out.push_back(&v);
+    } else if (static_cast<int>(v.variant) > static_cast<int>((*same)->variant)) {
+      *same = &v;  // kNone < kIdde < kTuned
+    }
+  }
+  return out;
+}
+
 const VariantResult* FindVariant(const ExperimentResults& results, const std::string& model,
                                  const std::string& learner, Variant variant) {
   for (const VariantResult& v : results.variants) {

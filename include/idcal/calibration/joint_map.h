@@ -24,8 +24,11 @@
 //      weight's choice is kept, the search at the largest geometry weight. Each evaluation
 //      solves from Gram blocks (normal equations): hundreds of coefficients on thousands of poses
 //      in milliseconds
-//   5. the geometry weight: the one whose second stage has the lowest CV mean position error,
-//      each fold's parameters evaluated as they are (not linearised) on its held-out poses
+//   5. the geometry weight: of geometry_weights and kKeptGeometryWeight (the geometry kept as
+//      solved, the map fitted on its residual), the one whose second stage has the lowest CV mean
+//      position error, each fold's parameters evaluated as they are (not linearised) on its
+//      held-out poses: a step the linearisation misjudges (Series D, 1 of 10 draws of 200 poses:
+//      every stepped weight worse than the joint fit) loses there
 //   6. fit: second = the step of step 3 on every training pose (geometry and map);
 //      joint = geometry and map solved together by Ceres (prior.weight = the chosen w);
 //      auto = whichever of the two has the lower CV mean error on the same folds (each fold's
@@ -58,6 +61,10 @@ struct RobotGeometry;
 class KinematicModel;
 
 enum class JointMapFit { kSecond, kJoint, kAuto };
+
+// The geometry weight that keeps the geometry as solved (what result.geometry_weight says when
+// the second stage fits the map on the geometric residual alone).
+extern const double kKeptGeometryWeight;
 const EnumNames<JointMapFit>& JointMapFitNames();
 
 // YAML section calibration.map.
