@@ -73,6 +73,7 @@ add_library(idcal_calibration
   calibration/calibration_yaml.cc
   calibration/geometry_options.cc
   calibration/joint_map.cc
+  calibration/support.cc
   calibration/term_selection.cc
   calibration/pose_checks.cc
   calibration/geometric_fit.cc

@@ -270,6 +270,22 @@ GeometricFit GeometricFit::Run(const Options& options, const PoseDataset& train,
   if (geometry.map.enabled) fit.FitJointMap(robot, layout, base_train, &geometry);
   geometry.map = JointMapOptions();
   fit.resolved_ = geometry;
+  // Step 8: the support and the terms' reach.
+  fit.summary_.support = MakeJointSupport(base_train.q);
+  if (!geometry.terms.empty()) {
+    GeometryOptions bare = geometry;
+    bare.terms.clear();
+    const int geometric = bare.CreateModel(robot, layout)->NumParameters();
+    auto reach = std::make_shared<const TermReach>(MeasureTermReach(
+        *fit.model_, geometric, fit.params_, base_train.q, robot, options.seed));
+    fit.summary_.reach = reach;
+    if (reach->extrapolates) {
+      if (geometry.reach_check == CheckPolicy::kError) {
+        throw InputError(train.source, 0, "calibration.reach_check", reach->Warning());
+      }
+      fit.summary_.warnings.push_back(reach->Warning());
+    }
+  }
   return fit;
 }
 
@@ -411,6 +427,14 @@ JsonValue GeometricFit::ToJson(const PoseDataset& train, const PoseDataset* test
   }
   if (summary_.registration != nullptr) metrics.Set("registration", summary_.registration->ToJson());
   if (summary_.map != nullptr) metrics.Set("map", summary_.map->ToJson());
+  if (!summary_.support.Empty()) {
+    JsonValue support = summary_.support.ToJson();
+    if (test_base != nullptr) {
+      support.Set("test_outside_share", summary_.support.OutsideShare(test_base->q, kSupportMargin));
+    }
+    metrics.Set("support", support);
+  }
+  if (summary_.reach != nullptr) metrics.Set("term_reach", summary_.reach->ToJson());
   metrics.Set("spectrum", ComputeResidualSpectrum(*model_, params_, train_base).ToJson());
   return metrics;
 }

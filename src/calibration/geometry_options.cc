@@ -87,6 +87,11 @@ void GeometryOptions::DeclareFields(FieldVisitor* v, bool with_model) {
                                "generic poses of the robot identify (too few poses): an input "
                                "error naming the counts, or a warning in every output"),
             CheckPolicyNames(), &rank_check);
+  VisitEnum(v, Field("reach_check", "what a calibration is whose error terms move the tool point "
+                                "far more within the joint limits than on the training poses "
+                                "(they extrapolate; metrics.json term_reach): a warning in every "
+                                "output, or an error"),
+            CheckPolicyNames(), &reach_check);
   v->Visit(Field("outlier_threshold", "poses whose residual norm is more than this many robust "
                                       "standard deviations (1.4826 MAD) above the median are "
                                       "reported as outliers after the calibration")

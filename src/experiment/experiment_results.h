@@ -50,6 +50,10 @@ struct ModelResult {
   // The residual spectrum of the geometry on every training row (before a map); empty
   // (max_order 0) for the nominal model.
   ResidualSpectrum spectrum;
+  // Per split: the share of test poses outside the training poses' joint ranges (support.h).
+  std::vector<double> test_outside;
+  JointSupport support;                  // of the fit on every training row
+  std::shared_ptr<const TermReach> reach;  // of that fit; null without error terms
 };
 
 // How a run trains a learner: without ID-DE, with ID-DE, tuned on inner CV, or the leaky

@@ -184,6 +184,15 @@ JsonValue CalibrationJson(const ModelResult& m) {
   if (m.full_selection != nullptr) entry.Set("selection", SelectionJson(m));
   if (m.full_map != nullptr || !m.maps.empty()) entry.Set("map", MapJson(m));
   if (m.spectrum.max_order > 0) entry.Set("spectrum", m.spectrum.ToJson());
+  if (!m.support.Empty()) {
+    JsonValue support = m.support.ToJson();
+    if (!m.test_outside.empty()) {
+      support.Set("test_outside_share", Summarize(m.test_outside).mean);
+      support.Set("test_outside_share_per_split", JsonValue::NumberArray(m.test_outside));
+    }
+    entry.Set("support", support);
+  }
+  if (m.reach != nullptr) entry.Set("term_reach", m.reach->ToJson());
   entry.Set("outliers", OutliersJson(m.outliers));
   JsonValue rejected = JsonValue::Array();
   for (int n : m.rejected) rejected.Push(n);

@@ -2,11 +2,13 @@
 // repeats, k-fold, leave-one-out or the hold-out of data.test); and what the other studies share
 // of it (SplitPipeline, EvaluateSplits, CheckDiffusionSamples).
 #include <algorithm>
+#include <cstdio>
 #include <memory>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "idcal/core/statistics.h"
 #include "idcal/core/error.h"
 #include "idcal/core/error_stats.h"
 #include "study.h"
@@ -35,6 +37,9 @@ void AddHeldOut(const StudyInputs& in, const std::vector<GeometricFit>& geometri
     }
     if (stage.map() != nullptr) {
       r->maps.push_back(std::make_shared<const JointMapResult>(*stage.map()));
+    }
+    if (!stage.summary().support.Empty()) {
+      r->test_outside.push_back(stage.summary().support.OutsideShare(test.q, kSupportMargin));
     }
   }
 }
@@ -111,8 +116,21 @@ ModelResult EvaluateModel(const ExperimentConfig& config, int m, const StudyInpu
     r.warnings.push_back(std::to_string(r.outliers.size()) + " outlier pose(s) on all training "
                          "poses: " + OutliersText(r.outliers));
   }
+  r.support = full.summary().support;
+  r.reach = full.summary().reach;
   AddHeldOut(in, geometries, &r);
   AddSplitWarnings(geometries, &r);
+  if (!r.test_outside.empty()) {
+    const double share = Summarize(r.test_outside).mean;
+    if (share > 0.5) {
+      char buffer[256];
+      std::snprintf(buffer, sizeof(buffer),
+                    "%.0f %% of the test poses lie outside the training poses' joint ranges (by "
+                    "more than %.2g rad): the held-out errors measure extrapolation",
+                    100.0 * share, kSupportMargin);
+      r.warnings.push_back(buffer);
+    }
+  }
   if (full.selection() != nullptr) {
     // The non-nested counterpart: the choice made on every training row, fixed, on each split.
     r.full_selection = std::make_shared<const TermSelectionResult>(*full.selection());

@@ -17,6 +17,8 @@
 //     6. outliers: reported always; with calibration.reject_outliers dropped and refitted
 //     7. the joint error map (calibration.map, joint_map.h) on the kept poses: its orders and
 //        weight by inner CV, its coefficients by a second linear stage or a joint solve
+//     8. the support (support.h): the training poses' joint ranges, and how far the error terms
+//        reach beyond them (calibration.reach_check: a loud warning, or an error)
 //
 // The Summary carries what each step did (the solve and its identifiability, the registration,
 // the selection, the outliers and rejected poses, the warnings); ToJson writes it with the error
@@ -36,6 +38,7 @@
 #include "idcal/calibration/calibrator.h"
 #include "idcal/calibration/geometry_options.h"
 #include "idcal/calibration/joint_map.h"
+#include "idcal/calibration/support.h"
 #include "idcal/calibration/registration.h"
 #include "idcal/calibration/term_selection.h"
 #include "idcal/core/json_writer.h"
@@ -78,6 +81,10 @@ struct GeometricFitSummary {
   std::shared_ptr<const TermSelectionResult> selection;
   // Null unless a joint error map was chosen (calibration.map); the model has its terms.
   std::shared_ptr<const JointMapResult> map;
+  // The training poses' joint ranges and quantiles (support.h); empty unless calibrated.
+  JointSupport support;
+  // How far the error terms reach outside the training poses; null without terms.
+  std::shared_ptr<const TermReach> reach;
   // Training poses beyond calibration.outlier_threshold after the calibration (largest z
   // first), the rejected ones included.
   std::vector<PoseOutlier> outliers;

@@ -61,6 +61,9 @@ struct GeometryOptions {
   // (too few poses): an input error naming the counts, or a warning in every output with
   // rank_check: warning.
   CheckPolicy rank_check = CheckPolicy::kError;
+  // Error terms whose effect within the joint limits is far beyond their effect on the training
+  // poses (support.h, TermReach): a warning (default) or an error.
+  CheckPolicy reach_check = CheckPolicy::kWarning;
   // After every calibration: poses whose residual norm lies more than this many robust standard
   // deviations (1.4826 MAD) above the median are reported as outliers.
   double outlier_threshold = 5.0;

@@ -1,0 +1,121 @@
+#include "idcal/calibration/support.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "idcal/core/random.h"
+#include "idcal/kinematics/kinematic_model.h"
+#include "idcal/kinematics/robot_geometry.h"
+
+namespace idcal {
+namespace {
+
+// numpy's default percentile (linear between the sorted values at p (n - 1)).
+double Quantile(std::vector<double> values, double p) {
+  if (values.empty()) return 0.0;
+  std::sort(values.begin(), values.end());
+  const double at = p * static_cast<double>(values.size() - 1);
+  const size_t below = static_cast<size_t>(std::floor(at));
+  const size_t above = std::min(below + 1, values.size() - 1);
+  return values[below] + (at - static_cast<double>(below)) * (values[above] - values[below]);
+}
+
+}  // namespace
+
+JointSupport MakeJointSupport(const Eigen::MatrixXd& q) {
+  JointSupport out;
+  out.num_poses = static_cast<int>(q.rows());
+  if (q.rows() == 0) return out;
+  for (Eigen::Index j = 0; j < q.cols(); ++j) {
+    const std::vector<double> values(q.col(j).data(), q.col(j).data() + q.rows());
+    out.min.push_back(q.col(j).minCoeff());
+    out.max.push_back(q.col(j).maxCoeff());
+    out.p01.push_back(Quantile(values, 0.01));
+    out.p99.push_back(Quantile(values, 0.99));
+  }
+  return out;
+}
+
+bool JointSupport::Outside(const Eigen::VectorXd& q, double margin) const {
+  for (Eigen::Index j = 0; j < q.size() && j < static_cast<Eigen::Index>(min.size()); ++j) {
+    if (!(q(j) >= min[j] - margin && q(j) <= max[j] + margin)) return true;
+  }
+  return false;
+}
+
+double JointSupport::OutsideShare(const Eigen::MatrixXd& q, double margin) const {
+  if (q.rows() == 0) return 0.0;
+  int outside = 0;
+  for (Eigen::Index i = 0; i < q.rows(); ++i) outside += Outside(q.row(i).transpose(), margin) ? 1 : 0;
+  return static_cast<double>(outside) / static_cast<double>(q.rows());
+}
+
+JsonValue JointSupport::ToJson() const {
+  JsonValue out = JsonValue::Object();
+  out.Set("poses", num_poses);
+  JsonValue joints = JsonValue::Array();
+  for (size_t j = 0; j < min.size(); ++j) {
+    JsonValue entry = JsonValue::Object();
+    entry.Set("joint", static_cast<int>(j) + 1);
+    entry.Set("min", min[j]);
+    entry.Set("max", max[j]);
+    entry.Set("p01", p01[j]);
+    entry.Set("p99", p99[j]);
+    joints.Push(entry);
+  }
+  out.Set("joints", joints);
+  return out;
+}
+
+JsonValue TermReach::ToJson() const {
+  JsonValue out = JsonValue::Object();
+  out.Set("samples", samples);
+  out.Set("training_max_mm", training_max_mm);
+  out.Set("workspace_max_mm", workspace_max_mm);
+  out.Set("workspace_p95_mm", workspace_p95_mm);
+  out.Set("extrapolates", extrapolates);
+  return out;
+}
+
+std::string TermReach::Warning() const {
+  if (!extrapolates) return "";
+  char buffer[512];
+  std::snprintf(buffer, sizeof(buffer),
+                "the error terms move the tool point by up to %.3g mm (p95 %.3g mm) at poses "
+                "within the joint limits but by at most %.3g mm on the training poses: they "
+                "extrapolate, and this calibration must not be used outside the training poses' "
+                "region (metrics.json term_reach, support)",
+                workspace_max_mm, workspace_p95_mm, training_max_mm);
+  return buffer;
+}
+
+TermReach MeasureTermReach(const KinematicModel& model, int geometric, const Eigen::VectorXd& params,
+                           const Eigen::MatrixXd& train_q, const RobotGeometry& robot,
+                           uint64_t seed, int samples) {
+  TermReach out;
+  out.samples = samples;
+  if (geometric >= model.NumParameters()) return out;
+  Eigen::VectorXd without = params;
+  const int terms = model.NumParameters() - geometric;
+  without.tail(terms) = model.NominalParameters().tail(terms);
+  const auto effect = [&](const Eigen::MatrixXd& q) {
+    return (model.Positions(params, q) - model.Positions(without, q)).rowwise().norm().eval();
+  };
+  if (train_q.rows() > 0) out.training_max_mm = effect(train_q).maxCoeff();
+  const int n = model.NumJoints();
+  Eigen::MatrixXd q(samples, n);
+  Rng rng(seed);
+  for (int j = 0; j < n; ++j) {
+    const double lo = std::max(j < static_cast<int>(robot.lower.size()) ? robot.lower[j] : -M_PI, -M_PI);
+    const double hi = std::min(j < static_cast<int>(robot.upper.size()) ? robot.upper[j] : M_PI, M_PI);
+    for (int i = 0; i < samples; ++i) q(i, j) = lo + (hi - lo) * rng.Uniform();
+  }
+  const Eigen::VectorXd reach = effect(q);
+  out.workspace_max_mm = reach.maxCoeff();
+  out.workspace_p95_mm = Quantile(std::vector<double>(reach.data(), reach.data() + reach.size()), 0.95);
+  out.extrapolates = out.workspace_max_mm > std::max(5.0 * out.training_max_mm, out.training_max_mm + 2.0);
+  return out;
+}
+
+}  // namespace idcal
