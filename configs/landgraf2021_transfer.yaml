@@ -31,4 +31,6 @@ transfer:
   target: data/landgraf2021/Series_D/measurements_iso_cubes.csv
   poses: [5, 10, 20]
   repeats: 20
+  register: frame_and_tool  # D has another T-Mac mount: the tool is re-registered too
+  huber_mm: 0               # least squares, as in the committed runs
 outputs: {figures: false}

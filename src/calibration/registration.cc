@@ -2,11 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <vector>
 
 #include <ceres/ceres.h>
 #include <ceres/rotation.h>
+#include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
 
@@ -166,6 +168,7 @@ JsonValue Registration::ToJson() const {
   }
   out.Set("iterations", iterations);
   out.Set("converged", converged);
+  out.Set("condition_number", condition_number);
   return out;
 }
 
@@ -263,9 +266,14 @@ Registration RegisterChain(const KinematicModel& model, const Eigen::VectorXd& p
       blocks.push_back(rho);
     }
     cost->SetNumResiduals(layout.NumResiduals());
-    problem.AddResidualBlock(cost, nullptr, blocks);
+    problem.AddResidualBlock(
+        cost, options.huber_mm > 0 ? new ceres::HuberLoss(options.huber_mm) : nullptr, blocks);
   }
   if (!options.frame) problem.SetParameterBlockConstant(frame_block);
+  if (!options.tool) {
+    problem.SetParameterBlockConstant(tools.data());
+    if (layout.orientation) problem.SetParameterBlockConstant(rho);
+  }
   ceres::Solver::Options solver;
   solver.linear_solver_type = ceres::DENSE_QR;
   solver.max_num_iterations = options.max_iterations;
@@ -276,6 +284,34 @@ Registration RegisterChain(const KinematicModel& model, const Eigen::VectorXd& p
   ceres::Solve(solver, &problem, &summary);
   reg.iterations = static_cast<int>(summary.iterations.size()) - 1;
   reg.converged = summary.termination_type == ceres::CONVERGENCE;
+  // Determinacy: the Jacobian of the fitted blocks at the solution, unit columns.
+  {
+    ceres::Problem::EvaluateOptions evaluate;
+    ceres::CRSMatrix crs;
+    problem.Evaluate(evaluate, nullptr, nullptr, nullptr, &crs);
+    Eigen::MatrixXd jacobian = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
+    for (int r = 0; r < crs.num_rows; ++r) {
+      for (int at = crs.rows[r]; at < crs.rows[r + 1]; ++at) jacobian(r, crs.cols[at]) = crs.values[at];
+    }
+    // Unit columns; a constant block's columns are zero and left out, and so are the tool
+    // rotation's (the last block): it does not move the points, and poses that share a flange
+    // orientation leave it trading off against the frame's rotation harmlessly.
+    const Eigen::Index point_columns =
+        layout.orientation && options.tool ? jacobian.cols() - 3 : jacobian.cols();
+    std::vector<int> fitted;
+    for (Eigen::Index c = 0; c < point_columns; ++c) {
+      const double norm = jacobian.col(c).norm();
+      if (norm > 0) {
+        jacobian.col(c) /= norm;
+        fitted.push_back(static_cast<int>(c));
+      }
+    }
+    const Eigen::MatrixXd used = jacobian(Eigen::all, fitted);
+    const Eigen::VectorXd s = Eigen::JacobiSVD<Eigen::MatrixXd>(used).singularValues();
+    reg.condition_number = s.size() == 0 ? 0.0
+                           : s(s.size() - 1) > 0 ? s(0) / s(s.size() - 1)
+                                                 : std::numeric_limits<double>::infinity();
+  }
 
   // instrument <- base = T0 * (Exp(w), tau).
   const Eigen::Matrix3d dR = ExpT(frame_block);
@@ -311,6 +347,10 @@ Registration RegisterChain(const KinematicModel& model, const Eigen::VectorXd& p
 
 }  // namespace
 
+bool Registration::Determined() const {
+  return std::isfinite(condition_number) && condition_number <= kRegistrationConditionLimit;
+}
+
 Registration RegisterNominal(const RobotGeometry& robot, const PoseDataset& data,
                              const MeasurementOptions& measurement,
                              const RegistrationOptions& options) {
@@ -326,6 +366,66 @@ Registration RegisterNominal(const RobotGeometry& robot, const PoseDataset& data
   if (reg.orientation) reg.tool_rotation = RotationLog(flange_R.transpose() * rotation);
   return reg;
 }
+
+namespace {
+
+// The instrument-frame points of tool point 1 at the poses q, for the frame vector v (6: rotation
+// vector, translation) and the model's parameters (tool included).
+Eigen::MatrixXd InstrumentPoints(const KinematicModel& model, const Eigen::VectorXd& params,
+                                 const std::vector<double>& v, const Eigen::MatrixXd& q) {
+  Registration frame;
+  Registration::FrameFromVector(v, &frame.rotation, &frame.translation);
+  return frame.ToInstrument(model.Positions(params, q));
+}
+
+}  // namespace
+
+double RegistrationPredictedStd(const KinematicModel& model, const Eigen::VectorXd& params,
+                    const Registration& reg, bool tool, const PoseDataset& registration,
+                    const Eigen::MatrixXd& use_q) {
+  const std::vector<double> v0 = reg.FrameVector();
+  const int p = tool ? 9 : 6;
+  const auto points = [&](const Eigen::VectorXd& x, const Eigen::MatrixXd& q) {
+    std::vector<double> v = v0;
+    for (int c = 0; c < 6; ++c) v[c] += x(c);
+    Eigen::VectorXd with = params;
+    if (tool) with.segment<3>(model.ToolPointIndex(0)) += x.tail<3>();
+    const Eigen::MatrixXd m = InstrumentPoints(model, with, v, q);
+    return Eigen::Map<const Eigen::VectorXd>(Eigen::MatrixXd(m.transpose()).data(), m.size()).eval();
+  };
+  const auto jacobian = [&](const Eigen::MatrixXd& q) {
+    Eigen::MatrixXd out(3 * q.rows(), p);
+    for (int c = 0; c < p; ++c) {
+      const double h = c < 3 ? 1e-6 : 1e-3;  // rad, mm
+      Eigen::VectorXd plus = Eigen::VectorXd::Zero(p), minus = Eigen::VectorXd::Zero(p);
+      plus(c) = h;
+      minus(c) = -h;
+      out.col(c) = (points(plus, q) - points(minus, q)) / (2 * h);
+    }
+    return out;
+  };
+  const Eigen::MatrixXd j = jacobian(registration.q);
+  const Eigen::VectorXd residual =
+      points(Eigen::VectorXd::Zero(p), registration.q) -
+      Eigen::Map<const Eigen::VectorXd>(Eigen::MatrixXd(registration.measured.transpose()).data(),
+                                        registration.measured.size());
+  const Eigen::Index dof = j.rows() - p;
+  const double sigma2 = std::max(dof > 0 ? residual.squaredNorm() / static_cast<double>(dof)
+                                         : residual.squaredNorm() / static_cast<double>(j.rows()),
+                                 1e-4);  // at least (0.01 mm)^2
+  Eigen::MatrixXd gram = j.transpose() * j;
+  gram.diagonal().array() += 1e-12 * gram.diagonal().maxCoeff();
+  const Eigen::MatrixXd covariance =
+      sigma2 * gram.ldlt().solve(Eigen::MatrixXd::Identity(gram.rows(), gram.cols()));
+  const Eigen::MatrixXd g = jacobian(use_q);
+  double worst = 0.0;
+  for (Eigen::Index i = 0; i < use_q.rows(); ++i) {
+    const Eigen::MatrixXd gi = g.middleRows(3 * i, 3);
+    worst = std::max(worst, std::sqrt(std::max(0.0, (gi * covariance * gi.transpose()).trace())));
+  }
+  return worst;
+}
+
 
 Registration RegisterModel(const KinematicModel& model, Eigen::VectorXd* params,
                            const PoseDataset& data, const MeasurementOptions& measurement,

@@ -1,6 +1,7 @@
 #include "idcal/evaluation/transfer.h"
 
 #include <chrono>
+#include <cmath>
 #include <mutex>
 
 #include "idcal/calibration/registration.h"
@@ -11,6 +12,11 @@
 #include "idcal/pipeline/fitted_pipeline.h"
 
 namespace idcal {
+const EnumNames<TransferRegistration>& TransferRegistrationNames() {
+  static const EnumNames<TransferRegistration> names = {
+      {TransferRegistration::kFrame, "frame"}, {TransferRegistration::kFrameAndTool, "frame_and_tool"}};
+  return names;
+}
 
 TransferResult EvaluateTransfer(const PipelineConfig& config, const PoseDataset& source,
                                 const PoseDataset& target, const TransferOptions& options) {
@@ -30,6 +36,8 @@ TransferResult EvaluateTransfer(const PipelineConfig& config, const PoseDataset&
   const MeasurementOptions& positions = config.calibration.calibrator.measurement;
   RegistrationOptions frame;
   frame.frame = true;
+  frame.tool = options.registration == TransferRegistration::kFrameAndTool;
+  frame.huber_mm = options.huber_mm;
   std::mutex learner_mutex;
   for (int k : options.poses) {
     if (k < 3 || k >= target.NumPoses()) {
@@ -42,6 +50,9 @@ TransferResult EvaluateTransfer(const PipelineConfig& config, const PoseDataset&
     point.nominal.resize(options.repeats);
     point.geometric.resize(options.repeats);
     point.compensated.resize(options.repeats);
+    point.condition.resize(options.repeats);
+    point.predicted_std.resize(options.repeats);
+    std::vector<char> failed(static_cast<size_t>(options.repeats), 0);
     ParallelFor(options.repeats, options.num_threads, [&](int r) {
       Rng rng(options.seed * 1000003ULL + static_cast<uint64_t>(k) * 1009ULL + r);
       const std::vector<int> order = rng.Permutation(target.NumPoses());
@@ -59,6 +70,14 @@ TransferResult EvaluateTransfer(const PipelineConfig& config, const PoseDataset&
       const Eigen::MatrixXd measured = reg.ToBase(test).measured;
       const Eigen::MatrixXd calibrated = model.Positions(params, test.q);
       point.geometric[r] = PositionErrorStats(calibrated, measured);
+      point.condition[r] = reg.condition_number;
+      // Determined where it is used: the test poses' joints (not their measurements).
+      point.predicted_std[r] =
+          RegistrationPredictedStd(model, params, reg, frame.tool, registration_poses, test.q);
+      failed[static_cast<size_t>(r)] = !(point.predicted_std[r] <= options.max_predicted_std_mm) ||
+                                               !std::isfinite(point.geometric[r].mean_mm)
+                                           ? 1
+                                           : 0;
       Eigen::MatrixXd residual;
       {
         // One learner serves every repeat; not every library predicts concurrently.
@@ -67,6 +86,9 @@ TransferResult EvaluateTransfer(const PipelineConfig& config, const PoseDataset&
       }
       point.compensated[r] = PositionErrorStats(calibrated + residual, measured);
     });
+    for (int r = 0; r < options.repeats; ++r) {
+      if (failed[static_cast<size_t>(r)]) point.failed.push_back(r);
+    }
     result.points.push_back(std::move(point));
   }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

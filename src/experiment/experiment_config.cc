@@ -89,6 +89,13 @@ void TransferConfig::DeclareFields(FieldVisitor* v) {
            &poses);
   v->Visit(Field("repeats", "random choices of the registration poses per number").Range(1, 100000),
            &repeats);
+  VisitEnum(v,
+            Field("register", "what is re-registered on the target's poses: frame (the "
+                              "instrument frame; tool, links and learner kept from the source) "
+                              "or frame_and_tool (a new tool mount too)"),
+            TransferRegistrationNames(), &registration);
+  v->Visit(Field("huber_mm", "Huber scale of the re-registration [mm]; 0 = least squares").Min(0),
+           &huber_mm);
 }
 
 void OutputOptions::DeclareFields(FieldVisitor* v) {

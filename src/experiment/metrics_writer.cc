@@ -273,9 +273,28 @@ JsonValue MetricsJson(const ExperimentResults& results) {
         point.Set("nominal", SplitStatsJson(p.nominal));
         point.Set("geometric", SplitStatsJson(p.geometric));
         point.Set("compensated", SplitStatsJson(p.compensated));
+        point.Set("condition_per_draw", JsonValue::NumberArray(p.condition));
+        point.Set("predicted_std_mm_per_draw", JsonValue::NumberArray(p.predicted_std));
+        JsonValue failed = JsonValue::Array();
+        for (int r : p.failed) failed.Push(r);
+        point.Set("failed_draws", failed);
+        // The same statistics over the determined draws alone (what a user who heeds the
+        // warning gets).
+        std::vector<ErrorStats> determined_geometric, determined_compensated;
+        for (size_t r = 0; r < p.geometric.size(); ++r) {
+          if (std::find(p.failed.begin(), p.failed.end(), static_cast<int>(r)) != p.failed.end()) continue;
+          determined_geometric.push_back(p.geometric[r]);
+          determined_compensated.push_back(p.compensated[r]);
+        }
+        point.Set("determined_draws", static_cast<int>(determined_geometric.size()));
+        if (!determined_geometric.empty()) {
+          point.Set("geometric_determined", SplitStatsJson(determined_geometric));
+          point.Set("compensated_determined", SplitStatsJson(determined_compensated));
+        }
         points.Push(point);
       }
       entry.Set("points", points);
+      entry.Set("registration", EnumToName(TransferRegistrationNames(), results.config.transfer.registration));
       entry.Set("seconds", e.result.seconds);
       transfer.Push(entry);
     }
@@ -396,6 +415,27 @@ std::string PerSplitCsv(const ExperimentResults& results) {
         csv << buffer;
       }
       csv << "\n";
+    }
+  }
+  // The transfer study: one row per draw, variant transfer_k<K>, split = the draw.
+  for (const TransferEntry& e : results.transfer) {
+    for (const TransferPoint& p : e.result.points) {
+      for (size_t r = 0; r < p.geometric.size(); ++r) {
+        csv << e.model << "," << e.learner << ",transfer_k" << p.poses << "," << r;
+        for (const std::string& name : MetricNames()) {
+          double value = NAN;
+          if (name == "compensated_mean_mm") value = p.compensated[r].mean_mm;
+          if (name == "compensated_max_mm") value = p.compensated[r].max_mm;
+          if (name == "compensated_rms_mm") value = p.compensated[r].rms_mm;
+          if (name == "geometric_mean_mm") value = p.geometric[r].mean_mm;
+          if (name == "geometric_max_mm") value = p.geometric[r].max_mm;
+          if (name == "nominal_mean_mm") value = p.nominal[r].mean_mm;
+          if (name == "nominal_max_mm") value = p.nominal[r].max_mm;
+          std::snprintf(buffer, sizeof(buffer), ",%.10g", value);
+          csv << (std::isnan(value) ? std::string(",") : std::string(buffer));
+        }
+        csv << "\n";
+      }
     }
   }
   return csv.str();

@@ -97,6 +97,7 @@ namespace {
 using internal::AblationResult;
 using internal::ExperimentResults;
 using internal::ModelResult;
+using internal::TransferEntry;
 using internal::VariantResult;
 
 std::string FreshRunDirectory(const std::string& experiment) {
@@ -239,6 +240,19 @@ RunReport RunExperiment(const RunOptions& options) {
     if (results.config.outputs.figures) internal::WriteFigures(results, &run);
     for (const ModelResult& m : results.models) {
       for (const std::string& w : m.warnings) report.warnings.push_back(m.model + ": " + w);
+    }
+    for (const TransferEntry& e : results.transfer) {
+      for (const TransferPoint& p : e.result.points) {
+        if (p.failed.empty()) continue;
+        std::string draws;
+        for (int r : p.failed) draws += (draws.empty() ? "" : ", ") + std::to_string(r);
+        report.warnings.push_back(
+            e.model + " + " + e.learner + ": k = " + std::to_string(p.poses) + ": " +
+            std::to_string(p.failed.size()) + " of " + std::to_string(p.geometric.size()) +
+            " re-registrations not determined by their poses where they are used (a predicted "
+            "std-dev above 0.5 mm at a test pose) or not finite: draws " + draws +
+            " (metrics.json transfer.points.failed_draws, predicted_std_mm_per_draw)");
+      }
     }
     internal::WriteResultFiles(results, &run);
     run.WriteFile("provenance.json",

@@ -34,6 +34,8 @@ class TransferStudy final : public Study {
     TransferOptions transfer;
     transfer.poses = config.transfer.poses;
     transfer.repeats = config.transfer.repeats;
+    transfer.registration = config.transfer.registration;
+    transfer.huber_mm = config.transfer.huber_mm;
     transfer.seed = config.seed;
     transfer.num_threads = config.threads;
     for (size_t m = 0; m < config.models.size(); ++m) {

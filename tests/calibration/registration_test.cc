@@ -132,6 +132,50 @@ TEST(RegisterModel, RefitsTheToolOfACalibratedChainAndKeepsItsLinks) {
   EXPECT_LT((params - session).cwiseAbs().maxCoeff(), 1e-6);
   EXPECT_LT(reg.mean_mm, 1e-6);
   EXPECT_LT((reg.translation - t).norm(), 1e-6);
+  EXPECT_TRUE(reg.Determined()) << reg.condition_number;
+}
+
+// Re-registration of the frame alone keeps the model's tool, is determined on a few general
+// poses, is robust to one bad pose with a Huber loss, and poses that do not turn the flange do
+// not determine frame and tool together.
+TEST(RegisterModel, FrameOnlyHuberAndDeterminacy) {
+  const auto model = CreateKinematicModel("mcpc", TMacRobot());
+  SyntheticRobotOptions perturb;
+  perturb.seed = 6;
+  const SyntheticRobot truth = MakeSyntheticRobot(*model, perturb, 60);
+  Eigen::Matrix3d R;
+  Eigen::Vector3d t;
+  TrackerFrame(&R, &t);
+  PoseDataset data = MeasureSyntheticPoses(*model, truth.true_parameters, truth.data.q, 0.01, 2);
+  data.measured = (data.measured * R.transpose()).rowwise() + t.transpose();
+  RegistrationOptions frame_only;
+  frame_only.tool = false;
+  Eigen::VectorXd params = truth.true_parameters;
+  const PoseDataset five = data.Subset({0, 1, 2, 3, 4});
+  const Registration reg = RegisterModel(*model, &params, five, MeasurementOptions(), frame_only);
+  EXPECT_EQ(params, truth.true_parameters);  // the tool kept
+  EXPECT_TRUE(reg.Determined()) << reg.condition_number;
+  EXPECT_LT((reg.translation - t).norm(), 0.1);
+  // One pose 30 mm off: least squares is pulled, Huber (1 mm) much less.
+  PoseDataset bad = data.Subset({0, 1, 2, 3, 4, 5, 6, 7});
+  bad.measured(3, 0) += 30.0;
+  Eigen::VectorXd p1 = truth.true_parameters, p2 = truth.true_parameters;
+  const Registration ls = RegisterModel(*model, &p1, bad, MeasurementOptions(), frame_only);
+  RegistrationOptions robust = frame_only;
+  robust.huber_mm = 1.0;
+  const Registration huber = RegisterModel(*model, &p2, bad, MeasurementOptions(), robust);
+  EXPECT_LT((huber.translation - t).norm(), 0.3 * (ls.translation - t).norm());
+  // Six poses at one joint vector (the flange never turns), measured along a line: frame and
+  // tool together are not determined.
+  PoseDataset same = data.Subset({0, 1, 2, 3, 4, 5});
+  const Eigen::Vector3d shift = Eigen::Vector3d(0.3, -0.2, 0.1).normalized();
+  for (int i = 0; i < same.NumPoses(); ++i) {
+    same.q.row(i) = data.q.row(0);
+    same.measured.row(i) = data.measured.row(0) + (R * (static_cast<double>(i) * 0.01 * shift)).transpose();
+  }
+  Eigen::VectorXd p3 = truth.true_parameters;
+  const Registration both = RegisterModel(*model, &p3, same, MeasurementOptions(), RegistrationOptions());
+  EXPECT_FALSE(both.Determined()) << both.condition_number;
 }
 
 }  // namespace

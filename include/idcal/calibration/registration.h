@@ -28,8 +28,19 @@
 
 namespace idcal {
 
+// The condition number above which a registration is not determined by its poses. Landgraf D,
+// frame and tool re-registered on 5 or 20 positions (transfer A -> D), 40 draws: those with a
+// condition of 10-45 had 0.40-1.8 mm (most below 0.9) on the other D poses, those with 1.8e3-7.9e3
+// 0.79-10 mm (D's poses share one tool orientation: the tool along the flange axis and the frame's
+// translation trade off unless the k poses happen to turn the flange).
+constexpr double kRegistrationConditionLimit = 1e3;
+
 struct RegistrationOptions {
   bool frame = true;  // fit instrument <- base (false: the data are in the base frame)
+  bool tool = true;   // fit the tool too (false: keep the model's tool; the frame alone)
+  // > 0: Huber loss of each pose's residual with this scale [mm] (a few poses to re-register on
+  // cannot afford one bad one); 0 = least squares.
+  double huber_mm = 0.0;
   int max_iterations = 100;
 };
 
@@ -51,6 +62,11 @@ struct Registration {
   int num_poses = 0;
   int iterations = 0;
   bool converged = false;
+  // Condition number of the registration's Jacobian at the solution, each column scaled to unit
+  // norm (the frame's and the tool's parameters): how well the poses determine what was fitted.
+  // Above kRegistrationConditionLimit the registration is not determined by these poses.
+  double condition_number = 0;
+  bool Determined() const;
 
   // The robot with the fitted tool point (tool point 1) and tool rotation.
   RobotGeometry Apply(const RobotGeometry& robot) const;
@@ -77,6 +93,18 @@ Registration RegisterNominal(const RobotGeometry& robot, const PoseDataset& data
 Registration RegisterModel(const KinematicModel& model, Eigen::VectorXd* params,
                            const PoseDataset& data, const MeasurementOptions& measurement,
                            const RegistrationOptions& options = {});
+
+// How well a re-registration on `registration` (poses with measurements, in the instrument frame)
+// determines the predicted instrument-frame point where it is used: the largest standard
+// deviation [mm] over the joint vectors `use_q` of the prediction of tool point 1, from the
+// registration parameters' least-squares covariance sigma^2 (J^T J)^-1 (sigma^2 the residual
+// variance, at least (0.01 mm)^2; the frame's 6 parameters, and the tool point's 3 when `tool`)
+// propagated through the prediction's Jacobian (central differences). A direction the k poses do
+// not see (the tool along a flange axis that never turns) gets a large variance; it matters only
+// where the poses of use are sensitive to it. `params` are the model's with the fitted tool.
+double RegistrationPredictedStd(const KinematicModel& model, const Eigen::VectorXd& params,
+                                const Registration& reg, bool tool, const PoseDataset& registration,
+                                const Eigen::MatrixXd& use_q);
 
 // The rotation R and translation t minimising sum |R a_i + t - b_i|^2 (rows of a and b are
 // points; at least 3, not all on a line).

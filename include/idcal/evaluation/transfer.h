@@ -1,8 +1,14 @@
 // Whether a calibration transfers between measurement sessions: fit a pipeline on every pose of a
 // source session, then for a target session (another tracker station, another tool mount) re-
-// register only the instrument frame and the tool on k of its poses — the links and the residual
-// learner stay as fitted on the source — and test on the target's other poses. The baseline is the
-// nominal robot registered on the same k poses. Repeated over random choices of the k poses.
+// register on k of its poses only the instrument frame (default: the tool, links and residual
+// learner stay as fitted on the source) or the frame and the tool (register: frame_and_tool, for
+// a new tool mount), with a Huber loss, and test on the target's other poses. The baseline is the
+// nominal robot registered the same way on the same k poses. Repeated over random choices of the
+// k poses. A draw whose registration the k poses do not determine where it is used (the
+// predicted point's standard deviation at a test pose's joints, from the registration's
+// least-squares covariance, above max_predicted_std_mm) or whose error is not finite is failed:
+// it is reported by index, and its errors stay in the statistics (a user re-registering on those
+// poses would get them).
 #ifndef IDCAL_EVALUATION_TRANSFER_H_
 #define IDCAL_EVALUATION_TRANSFER_H_
 
@@ -16,9 +22,16 @@
 
 namespace idcal {
 
+enum class TransferRegistration { kFrame, kFrameAndTool };
+const EnumNames<TransferRegistration>& TransferRegistrationNames();
+
 struct TransferOptions {
-  std::vector<int> poses = {5, 10, 20};  // target poses the frame and tool are re-registered on
+  std::vector<int> poses = {5, 10, 20};  // target poses the frame (and tool) are re-registered on
   int repeats = 20;                      // random choices of those poses per k
+  TransferRegistration registration = TransferRegistration::kFrame;
+  double huber_mm = 1.0;                 // Huber scale of the re-registration [mm]; 0 = none
+  // A draw whose re-registration leaves a larger predicted std-dev at a test pose is failed.
+  double max_predicted_std_mm = 0.5;
   uint64_t seed = 0;
   int num_threads = 0;
 };
@@ -29,6 +42,11 @@ struct TransferPoint {
   std::vector<ErrorStats> nominal;      // nominal robot, registered on the k poses
   std::vector<ErrorStats> geometric;    // source calibration, frame and tool re-registered
   std::vector<ErrorStats> compensated;  // the same + the source's residual learner
+  std::vector<double> condition;        // per repeat: the re-registration's condition number
+  // Per repeat: the largest standard deviation [mm] of the predicted point over the test poses'
+  // joints that the re-registration on the k poses leaves (its least-squares covariance).
+  std::vector<double> predicted_std;
+  std::vector<int> failed;              // repeats not determined or not finite, ascending
 };
 
 struct TransferResult {

@@ -14,6 +14,7 @@
 #include "idcal/core/fields.h"
 #include "idcal/data/split.h"
 #include "idcal/evaluation/protocol.h"
+#include "idcal/evaluation/transfer.h"
 #include "idcal/pipeline/pipeline_config.h"
 
 namespace idcal {
@@ -68,6 +69,8 @@ struct TransferConfig {
   std::string target;  // empty = no transfer study; read with data.dialect, in data.frame
   std::vector<int> poses = {5, 10, 20};
   int repeats = 20;
+  TransferRegistration registration = TransferRegistration::kFrame;
+  double huber_mm = 1.0;
 
   void DeclareFields(FieldVisitor* v);
 };
