@@ -347,10 +347,6 @@ Registration RegisterChain(const KinematicModel& model, const Eigen::VectorXd& p
 
 }  // namespace
 
-bool Registration::Determined() const {
-  return std::isfinite(condition_number) && condition_number <= kRegistrationConditionLimit;
-}
-
 Registration RegisterNominal(const RobotGeometry& robot, const PoseDataset& data,
                              const MeasurementOptions& measurement,
                              const RegistrationOptions& options) {

@@ -132,7 +132,7 @@ TEST(RegisterModel, RefitsTheToolOfACalibratedChainAndKeepsItsLinks) {
   EXPECT_LT((params - session).cwiseAbs().maxCoeff(), 1e-6);
   EXPECT_LT(reg.mean_mm, 1e-6);
   EXPECT_LT((reg.translation - t).norm(), 1e-6);
-  EXPECT_TRUE(reg.Determined()) << reg.condition_number;
+  EXPECT_LT(reg.condition_number, 1e3);
 }
 
 // Re-registration of the frame alone keeps the model's tool, is determined on a few general
@@ -154,7 +154,8 @@ TEST(RegisterModel, FrameOnlyHuberAndDeterminacy) {
   const PoseDataset five = data.Subset({0, 1, 2, 3, 4});
   const Registration reg = RegisterModel(*model, &params, five, MeasurementOptions(), frame_only);
   EXPECT_EQ(params, truth.true_parameters);  // the tool kept
-  EXPECT_TRUE(reg.Determined()) << reg.condition_number;
+  EXPECT_LT(reg.condition_number, 1e3);
+  EXPECT_LT(RegistrationPredictedStd(*model, params, reg, false, five, data.q), 0.1);
   EXPECT_LT((reg.translation - t).norm(), 0.1);
   // One pose 30 mm off: least squares is pulled, Huber (1 mm) much less.
   PoseDataset bad = data.Subset({0, 1, 2, 3, 4, 5, 6, 7});
@@ -175,7 +176,8 @@ TEST(RegisterModel, FrameOnlyHuberAndDeterminacy) {
   }
   Eigen::VectorXd p3 = truth.true_parameters;
   const Registration both = RegisterModel(*model, &p3, same, MeasurementOptions(), RegistrationOptions());
-  EXPECT_FALSE(both.Determined()) << both.condition_number;
+  EXPECT_GT(both.condition_number, 1e4);
+  EXPECT_GT(RegistrationPredictedStd(*model, p3, both, true, same, data.q), 1.0);
 }
 
 }  // namespace

@@ -28,13 +28,6 @@
 
 namespace idcal {
 
-// The condition number above which a registration is not determined by its poses. Landgraf D,
-// frame and tool re-registered on 5 or 20 positions (transfer A -> D), 40 draws: those with a
-// condition of 10-45 had 0.40-1.8 mm (most below 0.9) on the other D poses, those with 1.8e3-7.9e3
-// 0.79-10 mm (D's poses share one tool orientation: the tool along the flange axis and the frame's
-// translation trade off unless the k poses happen to turn the flange).
-constexpr double kRegistrationConditionLimit = 1e3;
-
 struct RegistrationOptions {
   bool frame = true;  // fit instrument <- base (false: the data are in the base frame)
   bool tool = true;   // fit the tool too (false: keep the model's tool; the frame alone)
@@ -63,10 +56,11 @@ struct Registration {
   int iterations = 0;
   bool converged = false;
   // Condition number of the registration's Jacobian at the solution, each column scaled to unit
-  // norm (the frame's and the tool's parameters): how well the poses determine what was fitted.
-  // Above kRegistrationConditionLimit the registration is not determined by these poses.
+  // norm (the frame's and the tool point's parameters): informational. Whether the registration
+  // is determined is a question of where it is used (RegistrationPredictedStd): on Landgraf D
+  // (one tool orientation) frame and tool come out at 1e3-1e4 with orientation data and predict
+  // well, while positions alone at 2e3-8e3 predict 1-10 mm off.
   double condition_number = 0;
-  bool Determined() const;
 
   // The robot with the fitted tool point (tool point 1) and tool rotation.
   RobotGeometry Apply(const RobotGeometry& robot) const;
