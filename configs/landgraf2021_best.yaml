@@ -3,8 +3,10 @@
 # pipelines"): MCPC; compliance if the training part's inner CV takes it; a joint error map
 # (per joint a Fourier series of its angle, orders 0-64 and ridge by inner CV, second linear stage
 # or joint solve by inner CV); XGBoost on the map's residual only where its inner CV beats the
-# map alone (stacking: auto). No ID-DE: with hundreds of poses it changed nothing measurable on A
-# or D and doubles the learner's cost. Every choice is made on each training part alone.
+# map alone (stacking: auto), its residual fading to 0 within 0.3 rad beyond the training poses'
+# joint ranges (fade_rad: a learner must not extrapolate where nobody measured). No ID-DE: with
+# hundreds of poses it changed nothing measurable on A or D and doubles the learner's cost. Every
+# choice is made on each training part alone.
 #
 # Default: Series D, 5 seeded random 300/300 splits. Any other pose file, tracker or base frame:
 #   idcal run configs/landgraf2021_best.yaml --set data.train=TRAIN.csv --set data.test=TEST.csv \
@@ -29,6 +31,6 @@ calibration:
   map: {enabled: true}
 diffusion: {enabled: false}
 learners:
-  - {name: xgboost, label: map+xgboost, stacking: auto}
-  - {name: random_forest, label: map+random_forest, stacking: auto}
+  - {name: xgboost, label: map+xgboost, stacking: auto, fade_rad: 0.3}
+  - {name: random_forest, label: map+random_forest, stacking: auto, fade_rad: 0.3}
 outputs: {figures: true}

@@ -82,7 +82,7 @@ TransferResult EvaluateTransfer(const PipelineConfig& config, const PoseDataset&
       {
         // One learner serves every repeat; not every library predicts concurrently.
         std::lock_guard<std::mutex> lock(learner_mutex);
-        residual = fitted.learner().Predict(fitted.Features(test));
+        residual = fitted.Residual(test);
       }
       point.compensated[r] = PositionErrorStats(calibrated + residual, measured);
     });

@@ -27,6 +27,7 @@ FittedPipeline FittedPipeline::FitWithGeometry(const PipelineConfig& config,
     }
   }
   const PoseDataset learn = rejected.empty() ? train : train.Subset(rows);
+  fitted.support_ = MakeJointSupport(learn.q);
   const Eigen::MatrixXd X = LearnerStage::Features(config, learn);
   const Eigen::MatrixXd Y = fitted.geometry_.Residuals(learn);
   if (config.learner.stacking == StackingMode::kAuto) {
@@ -65,6 +66,21 @@ StackingGate FittedPipeline::StackingByCv(const PipelineConfig& config, const Ei
   return gate;
 }
 
+Eigen::MatrixXd FittedPipeline::Residual(const PoseDataset& data) const {
+  Eigen::MatrixXd residual = learner_.Predict(Features(data));
+  const double fade = config_.learner.fade_rad;
+  if (fade <= 0 || support_.Empty()) return residual;
+  for (Eigen::Index i = 0; i < data.q.rows(); ++i) {
+    double factor = 1.0;
+    for (Eigen::Index j = 0; j < data.q.cols() && j < static_cast<Eigen::Index>(support_.min.size()); ++j) {
+      const double excess = std::max({0.0, data.q(i, j) - support_.max[j], support_.min[j] - data.q(i, j)});
+      factor *= std::max(0.0, 1.0 - excess / fade);
+    }
+    residual.row(i) *= factor;
+  }
+  return residual;
+}
+
 Eigen::MatrixXd FittedPipeline::Features(const PoseDataset& data) const {
   return LearnerStage::Features(config_, data);
 }
@@ -72,7 +88,7 @@ Eigen::MatrixXd FittedPipeline::Features(const PoseDataset& data) const {
 PipelinePrediction FittedPipeline::Predict(const PoseDataset& data) const {
   PipelinePrediction out;
   out.geometric = geometry_.Positions(data);
-  out.residual = learner_.Predict(Features(data));
+  out.residual = Residual(data);
   out.compensated = out.geometric + out.residual;
   return out;
 }

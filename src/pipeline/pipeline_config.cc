@@ -41,6 +41,11 @@ void LearnerSpec::DeclareFields(FieldVisitor* v) {
             StackingModeNames(), &stacking);
   v->Visit(Field("stacking_folds", "folds of stacking: auto's inner CV").Range(2, 50),
            &stacking_folds);
+  v->Visit(Field("fade_rad", "> 0: beyond the training poses' range of a joint the learner's "
+                             "residual fades linearly to 0 over this many rad (each joint's factor "
+                             "multiplied); 0 = the learner extrapolates as it does")
+               .Min(0),
+           &fade_rad);
   v->Rest(Field("<parameter>", "every other key is a parameter of the learner (see below)"),
           &params);
 }

@@ -173,5 +173,32 @@ TEST(Stacking, AutoKeepsALearnerThatHelpsAndDropsOneThatFitsNoise) {
   EXPECT_TRUE(FittedPipeline::Fit(config, data).learner_stage().dropped());
 }
 
+// learner.fade_rad: inside the training poses' joint ranges the residual is the learner's; a
+// joint beyond its range by a share of fade_rad scales it down by that share; beyond fade_rad it
+// is 0, and the compensated position is the geometry's.
+TEST(Fade, TheResidualFadesToZeroOutsideTheTrainingRanges) {
+  const PoseDataset data = Ur10Data();
+  PipelineConfig config = FastConfig();
+  config.diffusion.enabled = false;
+  PipelineConfig faded = config;
+  faded.learner.fade_rad = 0.2;
+  const FittedPipeline plain = FittedPipeline::Fit(config, data);
+  const FittedPipeline fading = FittedPipeline::Fit(faded, data);
+  EXPECT_EQ(fading.Predict(data).residual, plain.Predict(data).residual);  // all inside
+  const JointSupport& s = fading.support();
+  PoseDataset beyond = data.Subset({0, 1, 2});
+  beyond.q(0, 1) = s.max[1] + 0.05;  // a quarter of the way: factor 0.75
+  beyond.q(1, 2) = s.min[2] - 0.3;   // beyond fade_rad: 0
+  beyond.q(2, 0) = s.max[0] + 0.1;   // two joints, half each: 0.25
+  beyond.q(2, 3) = s.max[3] + 0.1;
+  const Eigen::MatrixXd raw = plain.Predict(beyond).residual;
+  const PipelinePrediction p = fading.Predict(beyond);
+  EXPECT_LT((p.residual.row(0) - 0.75 * raw.row(0)).norm(), 1e-12);
+  EXPECT_EQ(p.residual.row(1).norm(), 0.0);
+  EXPECT_EQ(p.compensated.row(1), p.geometric.row(1));
+  EXPECT_LT((p.residual.row(2) - 0.25 * raw.row(2)).norm(), 1e-12);
+  EXPECT_GT(raw.row(1).norm(), 0.0);
+}
+
 }  // namespace
 }  // namespace idcal

@@ -55,6 +55,11 @@ class FittedPipeline {
   PipelinePrediction Predict(const PoseDataset& data) const;
   // The learner's input features of `data`.
   Eigen::MatrixXd Features(const PoseDataset& data) const;
+  // The predicted residual of the poses of `data` (the learner's, faded outside the training
+  // poses' joint ranges with learner.fade_rad).
+  Eigen::MatrixXd Residual(const PoseDataset& data) const;
+  // The learner's training poses' joint ranges.
+  const JointSupport& support() const { return support_; }
 
   // The configuration as fitted: a term selection's choice replaces calibration.selection by
   // the terms and prior weight it chose, a joint map's by its terms, stacking: auto by keep or
@@ -77,6 +82,7 @@ class FittedPipeline {
   GeometricFit geometry_;
   LearnerStage learner_;
   StackingGate stacking_;
+  JointSupport support_;
 };
 
 }  // namespace idcal

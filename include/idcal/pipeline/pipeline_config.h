@@ -49,6 +49,9 @@ struct LearnerSpec {
   std::vector<std::string> features = {"q"};
   StackingMode stacking = StackingMode::kKeep;
   int stacking_folds = 5;
+  // > 0: beyond the training poses' range of a joint the learner's residual fades linearly to 0
+  // over this many rad (per joint, multiplied); 0 = no fading.
+  double fade_rad = 0.0;
   ParamMap params;
 
   void DeclareFields(FieldVisitor* v);
