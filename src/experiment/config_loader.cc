@@ -186,7 +186,7 @@ void CheckAcrossKeys(const ExperimentConfig& config) {
     if (!dimensions.insert(d.name).second) config.Fail(field, "key '" + d.name + "' given twice");
     std::vector<ParamValue> values;
     if (d.kind == SearchDimension::Kind::kChoice) {
-      values.assign(d.choices.begin(), d.choices.end());
+      for (const std::string& choice : d.choices) values.push_back(ChoiceValue(choice));
     } else if (d.kind == SearchDimension::Kind::kInteger) {
       values = {static_cast<long long>(std::llround(d.lower)),
                 static_cast<long long>(std::llround(d.upper))};

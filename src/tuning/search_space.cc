@@ -5,6 +5,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "idcal/core/config_node.h"
 #include "idcal/core/error.h"
 
 namespace idcal {
@@ -53,6 +54,13 @@ void SearchSpace::Validate() const {
   }
 }
 
+ParamValue ChoiceValue(const std::string& text) {
+  ParamValue value;
+  std::string error;
+  if (!ConfigNode::Scalar(text).ToParam(&value, &error)) value = text;
+  return value;
+}
+
 ParamMap SearchSpace::Decode(const std::vector<double>& unit) const {
   if (unit.size() != dimensions_.size()) {
     throw std::invalid_argument("SearchSpace::Decode: " + std::to_string(unit.size()) +
@@ -65,7 +73,7 @@ ParamMap SearchSpace::Decode(const std::vector<double>& unit) const {
     const double u = std::min(1.0, std::max(0.0, unit[k]));
     if (d.kind == SearchDimension::Kind::kChoice) {
       const size_t n = d.choices.size();
-      params.Set(d.name, d.choices[std::min(n - 1, static_cast<size_t>(u * n))]);
+      params.Set(d.name, ChoiceValue(d.choices[std::min(n - 1, static_cast<size_t>(u * n))]));
       continue;
     }
     double value = d.log_scale

@@ -283,6 +283,32 @@ TEST(ConfigLoader, UnknownLearnerListsTheRegressors) {
                    {"listed twice", "line 2", "label"});
 }
 
+// A choice dimension over a key of each declared type is accepted and decodes to that type
+// (issue 33: diffusion.samples choices [0, -1] were refused as "expected an integer, got '0'").
+TEST(ConfigLoader, ChoiceDimensionsOverEveryKeyType) {
+  const ExperimentConfig c = Parse(
+      "learners: [{name: gbdt}]\n"
+      "tuning:\n  method: nlopt\n  space:\n"
+      "    - {key: diffusion.samples, kind: choice, choices: [0, -1]}\n"
+      "    - {key: learner.learning_rate, kind: choice, choices: [0.1, 1]}\n"
+      "    - {key: calibration.map.enabled, kind: choice, choices: [false, true]}\n"
+      "    - {key: diffusion.membership, kind: choice, choices: [normal, triangular]}\n"
+      "    - {key: calibration.loss, kind: choice, choices: [none, 'huber:2']}\n");
+  ASSERT_EQ(c.tuning.space.size(), 5u);
+  const ParamMap low = SearchSpace(c.tuning.space).Decode({0, 0, 0, 0, 0});
+  const PipelineConfig p = c.Pipeline(0, 0).With(low);
+  EXPECT_EQ(p.diffusion.options.samples, 0);
+  EXPECT_FALSE(p.calibration.map.enabled);
+  const ParamMap high = SearchSpace(c.tuning.space).Decode({1, 1, 1, 1, 1});
+  const PipelineConfig q = c.Pipeline(0, 0).With(high);
+  EXPECT_EQ(q.diffusion.options.samples, -1);
+  EXPECT_TRUE(q.calibration.map.enabled);
+  EXPECT_EQ(q.diffusion.options.membership, "triangular");
+  ExpectParseError("learners: [{name: gbdt}]\ntuning:\n  method: nlopt\n  space:\n"
+                   "    - {key: diffusion.samples, kind: choice, choices: [0, x]}\n",
+                   5, "tuning.space[0]", {"diffusion.samples = x"});
+}
+
 // The same learner twice under two labels (two settings compared on the same splits); a label
 // must be unique (a label equal to another entry's name too); tuning.learners takes labels.
 TEST(ConfigLoader, LearnerLabelsNameEntries) {

@@ -31,6 +31,26 @@ TEST(SearchSpace, DecodesEveryKind) {
   EXPECT_THROW(space.Decode({0.5}), std::invalid_argument);
 }
 
+// Choices take the type of their text (issue 33: a choice over diffusion.samples was refused as
+// "expected an integer, got '0'").
+TEST(SearchSpace, ChoicesAreTypedLikeTheirYamlScalars) {
+  SearchSpace space({{"samples", SearchDimension::Kind::kChoice, 0, 0, false, {"0", "-1"}},
+                     {"rate", SearchDimension::Kind::kChoice, 0, 0, false, {"0.5", "1e-2"}},
+                     {"flag", SearchDimension::Kind::kChoice, 0, 0, false, {"true", "false"}},
+                     {"loss", SearchDimension::Kind::kChoice, 0, 0, false, {"huber:2", "none"}}});
+  space.Validate();
+  const ParamMap low = space.Decode({0, 0, 0, 0});
+  EXPECT_EQ(std::get<long long>(*low.Find("samples")), 0);
+  EXPECT_DOUBLE_EQ(std::get<double>(*low.Find("rate")), 0.5);
+  EXPECT_EQ(std::get<bool>(*low.Find("flag")), true);
+  EXPECT_EQ(std::get<std::string>(*low.Find("loss")), "huber:2");
+  const ParamMap high = space.Decode({1, 1, 1, 1});
+  EXPECT_EQ(std::get<long long>(*high.Find("samples")), -1);
+  EXPECT_DOUBLE_EQ(std::get<double>(*high.Find("rate")), 0.01);
+  EXPECT_EQ(std::get<bool>(*high.Find("flag")), false);
+  EXPECT_EQ(std::get<std::string>(*high.Find("loss")), "none");
+}
+
 TEST(SearchSpace, ValidationNamesTheDimension) {
   const auto expect_error = [](std::vector<SearchDimension> dims, const std::string& fragment) {
     try {

@@ -30,6 +30,10 @@ struct SearchDimension {
 };
 const EnumNames<SearchDimension::Kind>& SearchDimensionKindNames();
 
+// A choice's value typed as its YAML scalar would be: "0" an integer, "0.5" a number, "true" a
+// bool, anything else the text (so a choice over an integer, number, bool or name key works).
+ParamValue ChoiceValue(const std::string& text);
+
 // A point u of the unit cube [0, 1]^n maps to parameter values:
 //   continuous  lower + u (upper - lower), or exp(log lower + u (log upper - log lower))
 //   integer     the continuous value rounded to the nearest integer (ties away from zero)
