@@ -130,12 +130,21 @@ class JointSumTrig final : public FeatureTransform {
 
 using Creator = std::function<std::unique_ptr<FeatureTransform>()>;
 
-const std::vector<std::pair<std::string, Creator>>& Table() {
-  static const std::vector<std::pair<std::string, Creator>> table = {
-      {"q", [] { return std::make_unique<JointAngles>(); }},
-      {"gravity_torques", [] { return std::make_unique<GravityTorqueFeatures>(); }},
-      {"joint_sum_trig", [] { return std::make_unique<JointSumTrig>(); }},
-      {"temperature", [] { return std::make_unique<ExtraColumn>("temperature"); }},
+struct Entry {
+  std::string first;  // the name
+  Creator second;
+  std::string brief;  // for the documentation
+};
+
+const std::vector<Entry>& Table() {
+  static const std::vector<Entry> table = {
+      {"q", [] { return std::make_unique<JointAngles>(); }, "the joint angles [rad]"},
+      {"gravity_torques", [] { return std::make_unique<GravityTorqueFeatures>(); },
+       "the gravity torque about each joint [N m] from the robot file's masses at the commanded q"},
+      {"joint_sum_trig", [] { return std::make_unique<JointSumTrig>(); },
+       "sin and cos of each q_i and of the sums q2 + ... + qk of the parallel joints"},
+      {"temperature", [] { return std::make_unique<ExtraColumn>("temperature"); },
+       "the poses' temperature column, as extra:temperature"},
   };
   return table;
 }
@@ -147,6 +156,15 @@ std::vector<std::string> FeatureTransformNames() {
   for (const auto& entry : Table()) names.push_back(entry.first);
   names.push_back(std::string(kExtraFeaturePrefix) + "<column>");
   return names;
+}
+
+std::string DescribeFeatures() {
+  std::string out;
+  for (const auto& entry : Table()) {
+    out += (out.empty() ? "" : "; ") + entry.first + " (" + entry.brief + ")";
+  }
+  return out + "; " + kExtraFeaturePrefix + "<column> (an extra numeric column of the poses, e.g. "
+               "extra:temperature, read through a data dialect)";
 }
 
 std::string CheckFeatureName(const std::string& name) {

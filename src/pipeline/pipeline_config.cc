@@ -28,10 +28,9 @@ void LearnerSpec::DeclareFields(FieldVisitor* v) {
                           "learners")
                .Nullable(),
            &label);
-  v->Visit(Field("features", "input features of the learner, concatenated in this order: q (the "
-                             "joint angles), extra:COLUMN (an extra numeric column of the poses, "
-                             "e.g. extra:temperature)")
-               .Check(CheckFeatureName, "q, extra:<column>")
+  v->Visit(Field("features", "input features of the learner, concatenated in this order: " +
+                                 DescribeFeatures())
+               .Check(CheckFeatureName, JoinNames(FeatureTransformNames()))
                .MinItems(1),
            &features);
   VisitEnum(v,

@@ -11,6 +11,7 @@
 
 #include "idcal/calibration/calibrator.h"
 #include "idcal/core/error.h"
+#include "idcal/pipeline/feature_transform.h"
 #include "idcal/regression/regressor_factory.h"
 
 namespace idcal {
@@ -525,6 +526,13 @@ TEST(ConfigLoader, DescriptionsMentionEveryKeyAndLearner) {
   }
   EXPECT_NE(text.find("[0, 256]"), std::string::npos);
   EXPECT_EQ(markdown.rfind("# Experiment configuration\n", 0), 0u);
+  // Every feature of the registry (issue 33: joint_sum_trig and gravity_torques were missing).
+  for (const std::string& feature : FeatureTransformNames()) {
+    EXPECT_NE(text.find(feature + " ("), std::string::npos) << feature;
+    // (Markdown escapes the <> of extra:<column>.)
+    const std::string plain = feature.substr(0, feature.find('<'));
+    EXPECT_NE(markdown.find(plain), std::string::npos) << feature;
+  }
 }
 
 TEST(ConfigLoader, DirectoriesEmptyFilesAndDotNamesAreRefused) {

@@ -41,6 +41,9 @@ constexpr char kExtraFeaturePrefix[] = "extra:";
 // "temperature" (= extra:temperature); "extra:<column>" (for the documentation): an extra numeric column the poses carry (e.g.
 // extra:temperature, read through a data dialect).
 std::vector<std::string> FeatureTransformNames();
+// Every feature with what it is: "q (the joint angles [rad]); gravity_torques (...); ...", from
+// the registry (the documentation of learners[].features).
+std::string DescribeFeatures();
 // "" when `name` is a feature (q, or extra: with a column name), else what is wrong.
 std::string CheckFeatureName(const std::string& name);
 // Throws InputError on an unknown name, listing the valid ones.
