@@ -86,7 +86,9 @@ int RunRun(const std::vector<std::string>& input, std::ostream& out) {
   for (const ConfigOverride& o : overrides) options.command_line += " --set " + o.path + "=" + o.value;
   const RunReport report = RunExperiment(options);
   for (const std::string& w : report.warnings) std::cerr << "warning: " << w << "\n";
-  out << report.summary << "\nwrote " << report.run_dir << " (" << report.seconds << " s)\n";
+  out << report.summary << "\n";
+  if (!report.timings.empty()) out << "time: " << report.timings << "\n";
+  out << "wrote " << report.run_dir << " (" << report.seconds << " s)\n";
   return kExitOk;
 }
 

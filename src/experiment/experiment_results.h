@@ -54,6 +54,9 @@ struct ModelResult {
   std::vector<double> test_outside;
   JointSupport support;                  // of the fit on every training row
   std::shared_ptr<const TermReach> reach;  // of that fit; null without error terms
+  // Wall time [s] of the geometric fits of every split (selection and map included) and of the
+  // fit on every training row with its summaries (EvaluateModel).
+  double split_fit_seconds = 0, full_fit_seconds = 0;
 };
 
 // How a run trains a learner: without ID-DE, with ID-DE, tuned on inner CV, or the leaky

@@ -1,6 +1,7 @@
 // The machine-readable files of a run: metrics.json, per_split.csv, predictions.csv and
 // tuning_log.json.
 #include <cstdio>
+#include <ctime>
 #include <map>
 #include <sstream>
 
@@ -158,6 +159,34 @@ JsonValue StackingJson(const ProtocolResult& result) {
   out.Set("kept_per_split", per_split);
   out.Set("cv_learner_mean_mm", Summarize(with).mean);
   out.Set("cv_geometry_mean_mm", Summarize(without).mean);
+  return out;
+}
+
+// Where a run's time went: per model the geometric fits of the splits and the fit on every
+// training row, per learner entry and variant its protocol (fits and predictions on every
+// split, the geometry shared), wall time [s]; and the process's CPU time.
+JsonValue TimingsJson(const ExperimentResults& results) {
+  JsonValue out = JsonValue::Object();
+  out.Set("wall_seconds", results.seconds);
+  out.Set("cpu_seconds", static_cast<double>(std::clock()) / CLOCKS_PER_SEC);
+  JsonValue geometry = JsonValue::Array();
+  for (const ModelResult& m : results.models) {
+    JsonValue entry = JsonValue::Object();
+    entry.Set("model", m.model);
+    entry.Set("split_fits_seconds", m.split_fit_seconds);
+    entry.Set("full_fit_seconds", m.full_fit_seconds);
+    geometry.Push(entry);
+  }
+  out.Set("geometry", geometry);
+  JsonValue learners = JsonValue::Array();
+  for (const VariantResult& v : results.variants) {
+    JsonValue entry = JsonValue::Object();
+    entry.Set("learner", results.Label(v));
+    entry.Set("variant", VariantName(v.variant));
+    entry.Set("seconds", v.result.seconds);
+    learners.Push(entry);
+  }
+  out.Set("learners", learners);
   return out;
 }
 
@@ -381,6 +410,7 @@ JsonValue MetricsJson(const ExperimentResults& results) {
     out.Set("ablation", ablation);
   }
   out.Set("seconds", results.seconds);
+  out.Set("timings", TimingsJson(results));
   return out;
 }
 

@@ -3,6 +3,7 @@
 #include "idcal/experiment/runner.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -252,6 +253,19 @@ RunReport RunExperiment(const RunOptions& options) {
             " re-registrations not determined by their poses where they are used (a predicted "
             "std-dev above 0.5 mm at a test pose) or not finite: draws " + draws +
             " (metrics.json transfer.points.failed_draws, predicted_std_mm_per_draw)");
+      }
+    }
+    {
+      char buffer[160];
+      for (const ModelResult& m : results.models) {
+        std::snprintf(buffer, sizeof(buffer), "geometry %s %.3g s (splits) + %.3g s (all rows)",
+                      m.model.c_str(), m.split_fit_seconds, m.full_fit_seconds);
+        report.timings += (report.timings.empty() ? "" : "; ") + std::string(buffer);
+      }
+      for (const VariantResult& v : results.variants) {
+        std::snprintf(buffer, sizeof(buffer), "%s %s %.3g s", results.Label(v).c_str(),
+                      internal::VariantName(v.variant).c_str(), v.result.seconds);
+        report.timings += (report.timings.empty() ? "" : "; ") + std::string(buffer);
       }
     }
     internal::WriteResultFiles(results, &run);

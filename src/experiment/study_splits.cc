@@ -2,6 +2,7 @@
 // repeats, k-fold, leave-one-out or the hold-out of data.test); and what the other studies share
 // of it (SplitPipeline, EvaluateSplits, CheckDiffusionSamples).
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -214,10 +215,17 @@ void EvaluateSplits(const ExperimentConfig& config, const StudyInputs& inputs, b
                     std::vector<GeometricFit>* first_geometries) {
   for (size_t m = 0; m < config.models.size(); ++m) {
     const int model = static_cast<int>(m);
+    const auto started = std::chrono::steady_clock::now();
     const std::vector<GeometricFit> geometries = FitSplitGeometries(
         inputs.data, inputs.splits, SplitPipeline(config, model, -1), config.threads);
+    const double split_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     if (config.residuals == ResidualSource::kCalibration) {
       out->models.push_back(EvaluateModel(config, model, inputs, geometries, full_fit));
+      out->models.back().split_fit_seconds = split_seconds;
+      out->models.back().full_fit_seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count() -
+          split_seconds;
     }
     protocol.geometries = &geometries;
     EvaluateLearners(config, model, inputs, protocol, out);

@@ -182,6 +182,12 @@ TEST_F(RunnerTest, TransferStudyReregistersOnKPoses) {
   EXPECT_NE(metrics.find("\"transfer\""), std::string::npos);
   EXPECT_NE(metrics.find("\"poses\": 12"), std::string::npos);
   EXPECT_NE(metrics.find("\"kind\": \"transfer\""), std::string::npos);
+  EXPECT_NE(metrics.find("\"failed_draws\""), std::string::npos);
+  EXPECT_NE(metrics.find("\"predicted_std_mm_per_draw\""), std::string::npos);
+  // One per_split.csv row per draw of each k (it was the header only).
+  const std::string per_split = Slurp(run / "per_split.csv");
+  EXPECT_EQ(std::count(per_split.begin(), per_split.end(), '\n'), 1 + 2 * 4);
+  EXPECT_NE(per_split.find("mcpc,bayesian_ridge,transfer_k12,3,"), std::string::npos) << per_split;
 }
 
 // Reading back what a run wrote.
@@ -508,6 +514,21 @@ TEST_F(RunnerTest, WritesACompleteRunDirectory) {
     leaky += entry.Find("variant")->text() == "leaky";
   }
   EXPECT_EQ(leaky, 2);
+  // Where the time went: the geometry of each model and every learner variant, each within the
+  // run's wall time, and the line of the report.
+  const double wall = JsonNumber(metrics_tree, "timings.wall_seconds");
+  const ConfigNode* timings = metrics_tree.Find("timings");
+  ASSERT_NE(timings, nullptr);
+  EXPECT_EQ(timings->Find("learners")->Size(), metrics_tree.Find("learners")->Size());
+  double parts = JsonNumber(timings->Find("geometry")->items().front(), "split_fits_seconds");
+  for (const ConfigNode& entry : timings->Find("learners")->items()) {
+    const double s = JsonNumber(entry, "seconds");
+    EXPECT_GE(s, 0.0);
+    parts += s;
+  }
+  EXPECT_LE(parts, wall * 1.01);
+  EXPECT_NE(report.timings.find("geometry mdh"), std::string::npos) << report.timings;
+  EXPECT_NE(report.timings.find("gbdt idde"), std::string::npos) << report.timings;
 }
 
 // The numbers of the tables against a recomputation of every split with the library's stages

@@ -44,6 +44,9 @@ struct RunReport {
   double seconds = 0;
   std::string summary;  // the main table as Markdown, for the terminal
   std::vector<std::string> warnings;  // of the fits on all training rows (also in metrics.json)
+  // "geometry mcpc 3.8 s (splits) + 5.8 s (all rows); map+xgboost none 0.9 s; ..." (metrics.json
+  // timings has them all).
+  std::string timings;
 };
 
 // Throws InputError for a bad config or data (before anything is written) and rethrows internal
