@@ -65,8 +65,9 @@ std::shared_ptr<const Registration> Register(const GeometricFitOptions& options,
 
 // Step 6: outliers after the solve `*summary`, reported always; with reject_outliers, dropped
 // and refitted until none is left (at most 10 rounds; `*summary` becomes the last fit).
-void HandleOutliers(const GeometryOptions& geometry, const KinematicModel& model,
-                    const PoseDataset& train, const PoseDataset& base_train,
+void HandleOutliers(const GeometryOptions& geometry, const RobotGeometry& robot,
+                    const KinematicModel& model, const PoseDataset& train,
+                    const PoseDataset& base_train,
                     std::shared_ptr<const CalibrationSummary>* summary,
                     GeometricFitSummary* out) {
   const MeasurementOptions& measurement = geometry.calibrator.measurement;
@@ -81,16 +82,26 @@ void HandleOutliers(const GeometryOptions& geometry, const KinematicModel& model
   for (int round = 0; reject > 0 && round < 10; ++round) {
     const Eigen::VectorXd r = residuals((*summary)->parameters);
     const RobustScale robust(r(kept));
-    std::vector<int> next;
-    for (int i : kept) {
-      if (robust.Z(r(i)) > reject) {
-        dropped[i] = true;
-        out->rejected.push_back(base_train.ids[i]);
-      } else {
-        next.push_back(i);
-      }
+    std::vector<int> next, drop;
+    for (int i : kept) (robust.Z(r(i)) > reject ? drop : next).push_back(i);
+    if (drop.empty()) break;
+    // Rejection never takes more than reject_max_share of the poses: it stops before.
+    const int total = base_train.NumPoses();
+    if (static_cast<double>(total - static_cast<int>(next.size())) >
+        geometry.reject_max_share * total) {
+      out->warnings.push_back(
+          "calibration.reject_outliers: stopped after " + std::to_string(round) +
+          " round(s): the next would have dropped " + std::to_string(drop.size()) +
+          " more pose(s), " + std::to_string(total - static_cast<int>(next.size())) + " of " +
+          std::to_string(total) + " in all, beyond reject_max_share (" +
+          std::to_string(static_cast<int>(std::lround(100 * geometry.reject_max_share))) +
+          " %): the residuals are not a few outliers");
+      break;
     }
-    if (next.size() == kept.size()) break;
+    for (int i : drop) {
+      dropped[i] = true;
+      out->rejected.push_back(base_train.ids[i]);
+    }
     if (static_cast<int>(next.size()) < 2) {
       throw InputError(train.source, 0, "calibration.reject_outliers",
                        "rejecting beyond " + FormatMm(reject) + " robust std-devs leaves fewer "
@@ -103,6 +114,12 @@ void HandleOutliers(const GeometryOptions& geometry, const KinematicModel& model
       throw std::runtime_error("geometric calibration failed after rejecting outliers: " +
                                (*summary)->message);
     }
+  }
+  // The rules that guard a fit hold for the poses kept.
+  if (kept.size() != static_cast<size_t>(base_train.NumPoses())) {
+    const PoseDataset remaining = base_train.Subset(kept);
+    CheckPoseCount(geometry, remaining, robot, model, MakeMeasurementSet(remaining, measurement),
+                   **summary, &out->warnings);
   }
   // The scale of the kept poses judges every pose, the rejected ones included.
   const Eigen::VectorXd r = residuals((*summary)->parameters);
@@ -263,7 +280,7 @@ GeometricFit GeometricFit::Run(const Options& options, const PoseDataset& train,
   }
   CheckPoseCount(geometry, train, robot, *model, measured, *summary, &fit.summary_.warnings);
   // Step 6: the outliers.
-  HandleOutliers(geometry, *model, train, base_train, &summary, &fit.summary_);
+  HandleOutliers(geometry, robot, *model, train, base_train, &summary, &fit.summary_);
   fit.params_ = summary->parameters;
   fit.summary_.calibration = summary;
   // Step 7: the joint error map.

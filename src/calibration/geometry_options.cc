@@ -102,6 +102,11 @@ void GeometryOptions::DeclareFields(FieldVisitor* v, bool with_model) {
                                     "0 = keep every pose")
                .Min(0),
            &reject_outliers);
+  v->Visit(Field("reject_max_share", "the largest share of the training poses reject_outliers "
+                                     "may drop: a round that would drop more is not made (and a "
+                                     "warning says so)")
+               .Range(0, 1),
+           &reject_max_share);
   VisitSectionList(v, Field("terms", "physical error terms appended to the model: compliance, "
                                      "gravity_shape, harmonics (empty = geometry only)"),
                    &terms);

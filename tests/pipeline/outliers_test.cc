@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "idcal/calibration/geometric_fit.h"
 #include "idcal/core/error.h"
 #include "idcal/core/error_stats.h"
 #include "idcal/core/random.h"
@@ -144,6 +145,30 @@ TEST(Outliers, SyntheticRobotWithGrossErrors) {
   const PoseDataset test = MeasureSyntheticPoses(*model, robot.true_parameters,
                                                  RandomJointAngles(100, 6, -2.5, 2.5, 9), 0.0, 1);
   EXPECT_LT(PositionErrorStats(stage.Positions(test), test.measured).mean_mm, 0.05);
+}
+
+// reject_outliers cannot defeat the rules that guard a fit (issue 30: K = 0.7 on the 60 UR10
+// poses dropped 57 and called the rank-9 fit usable; K = 2 dropped 15): rejection stops before it
+// would drop more than reject_max_share of the poses, and says so.
+TEST(Outliers, RejectionStopsBeforeItDropsMoreThanItsShare) {
+  const PoseDataset data =
+      ReadPoseCsv(std::string(IDCAL_SOURCE_DIR) + "/data/ur10/ur10_laser_tracker.csv");
+  GeometricFitOptions options;
+  options.calibration.model = "mcpc";
+  options.calibration.calibrator.compute_covariance = false;
+  for (double k : {0.7, 2.0}) {
+    options.calibration.reject_outliers = k;
+    const GeometricFit fit = GeometricFit::Fit(options, data);
+    EXPECT_LE(static_cast<double>(fit.rejected().size()), 0.2 * data.NumPoses()) << k;
+    bool said = false;
+    for (const std::string& w : fit.warnings()) said |= w.find("reject_max_share") != std::string::npos;
+    EXPECT_TRUE(said) << k;
+    EXPECT_EQ(fit.calibration()->identifiability.rank, 27) << k;
+  }
+  // A larger share lets K = 2 go on.
+  options.calibration.reject_outliers = 2.0;
+  options.calibration.reject_max_share = 0.5;
+  EXPECT_GT(GeometricFit::Fit(options, data).rejected().size(), 12u);
 }
 
 }  // namespace

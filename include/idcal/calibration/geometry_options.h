@@ -70,6 +70,9 @@ struct GeometryOptions {
   // > 0: fit, drop the poses beyond this many robust standard deviations, refit, until none is
   // dropped (at most 10 rounds); the dropped ids are recorded. 0 = keep every pose.
   double reject_outliers = 0.0;
+  // The largest share of the training poses reject_outliers may drop: a round that would drop
+  // more is not made (and a warning says so).
+  double reject_max_share = 0.2;
   // Physical error terms appended to the model (error_terms.h); empty = geometry only.
   std::vector<ErrorTermSpec> terms;
   // Greedy choice of further terms (and of the prior's weight) by inner CV on each training
