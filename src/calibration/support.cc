@@ -5,24 +5,11 @@
 #include <cstdio>
 
 #include "idcal/core/random.h"
+#include "idcal/core/statistics.h"
 #include "idcal/kinematics/kinematic_model.h"
 #include "idcal/kinematics/robot_geometry.h"
 
 namespace idcal {
-namespace {
-
-// numpy's default percentile (linear between the sorted values at p (n - 1)).
-double Quantile(std::vector<double> values, double p) {
-  if (values.empty()) return 0.0;
-  std::sort(values.begin(), values.end());
-  const double at = p * static_cast<double>(values.size() - 1);
-  const size_t below = static_cast<size_t>(std::floor(at));
-  const size_t above = std::min(below + 1, values.size() - 1);
-  return values[below] + (at - static_cast<double>(below)) * (values[above] - values[below]);
-}
-
-}  // namespace
-
 JointSupport MakeJointSupport(const Eigen::MatrixXd& q) {
   JointSupport out;
   out.num_poses = static_cast<int>(q.rows());

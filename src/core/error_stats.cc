@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "idcal/core/statistics.h"
+
 namespace idcal {
 
 ErrorStats PositionErrorStats(const Eigen::MatrixXd& predicted, const Eigen::MatrixXd& measured) {
@@ -27,14 +29,7 @@ ErrorStats StatsOfNorms(const Eigen::VectorXd& norms) {
   stats.mean_mm = norms.mean();
   stats.max_mm = norms.maxCoeff();
   stats.rms_mm = std::sqrt(norms.squaredNorm() / stats.n);
-  // Linear interpolation between the two sorted values around position 0.95 * (n - 1).
-  std::vector<double> sorted(norms.data(), norms.data() + norms.size());
-  std::sort(sorted.begin(), sorted.end());
-  const double position = 0.95 * (stats.n - 1);
-  const std::size_t below = static_cast<std::size_t>(std::floor(position));
-  const std::size_t above = std::min(below + 1, sorted.size() - 1);
-  const double fraction = position - static_cast<double>(below);
-  stats.p95_mm = sorted[below] + fraction * (sorted[above] - sorted[below]);
+  stats.p95_mm = Quantile(std::vector<double>(norms.data(), norms.data() + norms.size()), 0.95);
   return stats;
 }
 

@@ -33,6 +33,9 @@ struct PairedComparison {
 PairedComparison ComparePaired(const std::vector<double>& a, const std::vector<double>& b);
 
 double Median(std::vector<double> values);
+// The p-quantile, p in [0, 1], linearly interpolated between the sorted values around position
+// p (n - 1) (numpy's default percentile); 0 for no values.
+double Quantile(std::vector<double> values, double p);
 
 }  // namespace idcal
 
