@@ -426,7 +426,16 @@ Eigen::MatrixXd GeometricFit::NominalPositions(const PoseDataset& data) const {
   return nominal_model_->Positions(nominal_model_->NominalParameters(), data.q);
 }
 
+ResidualSpectrum GeometricFit::Spectrum(const PoseDataset& train) const {
+  return ComputeResidualSpectrum(*model_, params_, InBase(train));
+}
+
 JsonValue GeometricFit::ToJson(const PoseDataset& train, const PoseDataset* test) const {
+  return ToJson(train, test, Spectrum(train));
+}
+
+JsonValue GeometricFit::ToJson(const PoseDataset& train, const PoseDataset* test,
+                               const ResidualSpectrum& spectrum) const {
   if (model_ == nullptr || summary_.calibration == nullptr) {
     throw std::logic_error("GeometricFit::ToJson needs a fit calibrated by Fit");
   }
@@ -452,7 +461,7 @@ JsonValue GeometricFit::ToJson(const PoseDataset& train, const PoseDataset* test
     metrics.Set("support", support);
   }
   if (summary_.reach != nullptr) metrics.Set("term_reach", summary_.reach->ToJson());
-  metrics.Set("spectrum", ComputeResidualSpectrum(*model_, params_, train_base).ToJson());
+  metrics.Set("spectrum", spectrum.ToJson());
   return metrics;
 }
 

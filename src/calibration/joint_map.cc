@@ -93,13 +93,17 @@ std::vector<SpectrumLine> ResidualSpectrum::Strongest(int joint, int count) cons
   return out;
 }
 
-std::string ResidualSpectrum::Csv() const {
+std::string ResidualSpectrum::CsvHeader(const std::string& first_column) {
+  return (first_column.empty() ? "" : first_column + ",") + "joint,order,amplitude_urad,rms_um,share\n";
+}
+
+std::string ResidualSpectrum::CsvRows(const std::string& first_value) const {
   std::ostringstream out;
-  out << "joint,order,amplitude_urad,rms_um,share\n";
   char buffer[128];
   for (const SpectrumLine& l : lines) {
     std::snprintf(buffer, sizeof(buffer), "%d,%d,%.6g,%.6g,%.6g\n", l.joint, l.order,
                   l.amplitude_urad, l.rms_um, l.share);
+    if (!first_value.empty()) out << first_value << ",";
     out << buffer;
   }
   return out.str();
@@ -310,7 +314,7 @@ std::string JointMapResult::OrdersText() const {
   return OrdersLabel(joints, orders);
 }
 
-JsonValue JointMapResult::ToJson() const {
+JsonValue JointMapResult::ToJson(bool with_spectrum) const {
   JsonValue out = JsonValue::Object();
   out.Set("orders", OrdersText());
   JsonValue per_joint = JsonValue::Array();
@@ -327,7 +331,7 @@ JsonValue JointMapResult::ToJson() const {
   for (const auto& r : support) ranges.Push(JsonValue::NumberArray({r.first, r.second}));
   out.Set("support_rad", ranges);
   out.Set("seconds", seconds);
-  out.Set("spectrum", spectrum.ToJson());
+  if (with_spectrum) out.Set("spectrum", spectrum.ToJson());
   return out;
 }
 

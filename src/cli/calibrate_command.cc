@@ -3,7 +3,6 @@
 // declarations.
 #include <cstdio>
 #include <iostream>
-#include <sstream>
 #include <utility>
 #include <vector>
 #include <memory>
@@ -87,7 +86,9 @@ int RunCalibrate(const std::vector<std::string>& input, std::ostream& out) {
   const PoseDataset train_base = stage.InBase(train);
   std::unique_ptr<PoseDataset> test;
   if (tables.test) test = std::make_unique<PoseDataset>(stage.InBase(*tables.test));
-  const JsonValue metrics = stage.ToJson(train, tables.test ? &*tables.test : nullptr);
+  const ResidualSpectrum final_spectrum = stage.Spectrum(train);
+  const JsonValue metrics =
+      stage.ToJson(train, tables.test ? &*tables.test : nullptr, final_spectrum);
   // Never a non-finite result: nothing is written.
   const Eigen::MatrixXd fitted = model.Positions(summary.parameters, train_base.q);
   if (!summary.parameters.allFinite() || !fitted.allFinite()) {
@@ -100,20 +101,14 @@ int RunCalibrate(const std::vector<std::string>& input, std::ostream& out) {
   run.WriteFile("metrics.json", metrics.Dump() + "\n");
   // The residual spectrum per joint: of the geometry (before a joint map) and of the result.
   std::vector<std::pair<std::string, ResidualSpectrum>> spectra;
-  const ResidualSpectrum final_spectrum =
-      ComputeResidualSpectrum(model, summary.parameters, train_base);
   if (const JointMapResult* map = stage.map()) {
     spectra.emplace_back("geometry", map->spectrum);
     run.WriteFile("map_selection.csv", map->LogCsv());
   }
   spectra.emplace_back(stage.map() != nullptr ? "with map" : "", final_spectrum);
-  std::string spectrum_csv = "residual,joint,order,amplitude_urad,rms_um,share\n";
+  std::string spectrum_csv = ResidualSpectrum::CsvHeader("residual");
   for (const auto& [label, spectrum] : spectra) {
-    const std::string csv = spectrum.Csv();
-    std::istringstream lines(csv.substr(csv.find('\n') + 1));
-    for (std::string row; std::getline(lines, row);) {
-      spectrum_csv += (label.empty() ? std::string("geometry") : label) + "," + row + "\n";
-    }
+    spectrum_csv += spectrum.CsvRows(label.empty() ? std::string("geometry") : label);
   }
   run.WriteFile("spectrum.csv", spectrum_csv);
   bool figure = false;

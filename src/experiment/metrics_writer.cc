@@ -104,9 +104,7 @@ JsonValue SelectionJson(const ModelResult& m) {
 JsonValue MapJson(const ModelResult& m) {
   JsonValue out = JsonValue::Object();
   if (m.full_map != nullptr) {
-    JsonValue full = m.full_map->ToJson();
-    full.Set("spectrum", JsonValue());
-    out.Set("all_training_rows", full);
+    out.Set("all_training_rows", m.full_map->ToJson(/*with_spectrum=*/false));
   }
   JsonValue splits = JsonValue::Array();
   std::vector<double> inner, held;
@@ -538,17 +536,9 @@ std::string MapCsv(const ExperimentResults& results) {
 }
 
 std::string SpectrumCsv(const ExperimentResults& results) {
-  std::ostringstream csv;
-  csv << "model,joint,order,amplitude_urad,rms_um,share\n";
-  char buffer[128];
-  for (const ModelResult& m : results.models) {
-    for (const SpectrumLine& l : m.spectrum.lines) {
-      std::snprintf(buffer, sizeof(buffer), "%d,%d,%.6g,%.6g,%.6g", l.joint, l.order,
-                    l.amplitude_urad, l.rms_um, l.share);
-      csv << m.model << "," << buffer << "\n";
-    }
-  }
-  return csv.str();
+  std::string csv = ResidualSpectrum::CsvHeader("model");
+  for (const ModelResult& m : results.models) csv += m.spectrum.CsvRows(m.model);
+  return csv;
 }
 
 void WriteResultFiles(const ExperimentResults& results, RunDirectory* run) {

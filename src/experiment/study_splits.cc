@@ -105,13 +105,11 @@ ModelResult EvaluateModel(const ExperimentConfig& config, int m, const StudyInpu
     if (in.protocol_kind == "holdout") {
       test = std::make_unique<PoseDataset>(in.data.Subset(in.splits.front().test));
     }
-    r.fit_summary = full.ToJson(train, test.get());
-    if (full.map() != nullptr) {
-      r.full_map = std::make_shared<const JointMapResult>(*full.map());
-      r.spectrum = full.map()->spectrum;
-    } else {
-      r.spectrum = ComputeResidualSpectrum(model, full.parameters(), full.InBase(train));
-    }
+    const ResidualSpectrum spectrum = full.Spectrum(train);
+    r.fit_summary = full.ToJson(train, test.get(), spectrum);
+    // The geometry's spectrum: before the map when there is one.
+    r.spectrum = full.map() != nullptr ? full.map()->spectrum : spectrum;
+    if (full.map() != nullptr) r.full_map = std::make_shared<const JointMapResult>(*full.map());
   }
   if (!r.outliers.empty()) {
     r.warnings.push_back(std::to_string(r.outliers.size()) + " outlier pose(s) on all training "

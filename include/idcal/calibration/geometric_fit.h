@@ -129,6 +129,11 @@ class GeometricFit {
   // registration (when made). `train` and `test` are in the data's own frame; `test` may be
   // null. Needs a fit calibrated by Fit.
   JsonValue ToJson(const PoseDataset& train, const PoseDataset* test) const;
+  // The same with the residual spectrum of `train` already computed (Spectrum(train)).
+  JsonValue ToJson(const PoseDataset& train, const PoseDataset* test,
+                   const ResidualSpectrum& spectrum) const;
+  // The residual spectrum per joint of the fitted model on `train` (its own frame).
+  ResidualSpectrum Spectrum(const PoseDataset& train) const;
 
   // Null in paper mode.
   const KinematicModel* model() const { return model_.get(); }

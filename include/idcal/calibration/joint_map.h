@@ -101,8 +101,12 @@ struct ResidualSpectrum {
   const SpectrumLine& At(int joint, int order) const;
   // The `count` orders of `joint` explaining most, strongest first.
   std::vector<SpectrumLine> Strongest(int joint, int count) const;
-  // joint,order,amplitude_urad,rms_um,share
-  std::string Csv() const;
+  // "joint,order,amplitude_urad,rms_um,share\n", after a first column when `first_column` is not
+  // empty (several spectra in one file).
+  static std::string CsvHeader(const std::string& first_column = "");
+  // One row per line (joint-major) under CsvHeader, each starting with `first_value` when not
+  // empty.
+  std::string CsvRows(const std::string& first_value = "") const;
   // {max_order, poses, joints: [{joint, strongest: [{order, amplitude_urad, rms_um, share}]}]}
   JsonValue ToJson(int strongest = 5) const;
   // "joint 2: h 23 (310 urad, 4.1 %), h 19 (...); joint 1: ..." (the strongest few per joint).
@@ -142,7 +146,8 @@ struct JointMapResult {
   std::vector<ErrorTermSpec> Terms() const;
   // "1:12 2:24".
   std::string OrdersText() const;
-  JsonValue ToJson() const;
+  // Without its spectrum when with_spectrum is false (a table of many maps).
+  JsonValue ToJson(bool with_spectrum = true) const;
   // weight,orders,cv_rms_mm,chosen
   std::string LogCsv() const;
 };
