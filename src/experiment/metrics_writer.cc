@@ -412,6 +412,25 @@ JsonValue MetricsJson(const ExperimentResults& results) {
   return out;
 }
 
+// The MetricNames() cells of a row that has only position errors (a calibration row, a transfer
+// draw): the stages given, empty cells for the rest (null = no such stage).
+void AppendStageCells(const ErrorStats* nominal, const ErrorStats* geometric,
+                      const ErrorStats* compensated, std::ostringstream* csv) {
+  char buffer[64];
+  for (const std::string& name : MetricNames()) {
+    double value = NAN;
+    if (compensated != nullptr && name == "compensated_mean_mm") value = compensated->mean_mm;
+    if (compensated != nullptr && name == "compensated_max_mm") value = compensated->max_mm;
+    if (compensated != nullptr && name == "compensated_rms_mm") value = compensated->rms_mm;
+    if (geometric != nullptr && name == "geometric_mean_mm") value = geometric->mean_mm;
+    if (geometric != nullptr && name == "geometric_max_mm") value = geometric->max_mm;
+    if (nominal != nullptr && name == "nominal_mean_mm") value = nominal->mean_mm;
+    if (nominal != nullptr && name == "nominal_max_mm") value = nominal->max_mm;
+    std::snprintf(buffer, sizeof(buffer), ",%.10g", value);
+    *csv << (std::isnan(value) ? std::string(",") : std::string(buffer));
+  }
+}
+
 std::string PerSplitCsv(const ExperimentResults& results) {
   std::ostringstream csv;
   csv << "model,learner,variant,split";
@@ -421,15 +440,7 @@ std::string PerSplitCsv(const ExperimentResults& results) {
   for (const ModelResult& m : results.models) {
     for (size_t s = 0; s < m.held_out.size(); ++s) {
       csv << m.model << ",,calibration," << s;
-      for (const std::string& name : MetricNames()) {
-        double value = NAN;
-        if (name == "geometric_mean_mm") value = m.held_out[s].mean_mm;
-        if (name == "geometric_max_mm") value = m.held_out[s].max_mm;
-        if (name == "nominal_mean_mm") value = m.nominal[s].mean_mm;
-        if (name == "nominal_max_mm") value = m.nominal[s].max_mm;
-        std::snprintf(buffer, sizeof(buffer), ",%.10g", value);
-        csv << (std::isnan(value) ? std::string(",") : std::string(buffer));
-      }
+      AppendStageCells(&m.nominal[s], &m.held_out[s], nullptr, &csv);
       csv << "\n";
     }
   }
@@ -450,18 +461,7 @@ std::string PerSplitCsv(const ExperimentResults& results) {
     for (const TransferPoint& p : e.result.points) {
       for (size_t r = 0; r < p.geometric.size(); ++r) {
         csv << e.model << "," << e.learner << ",transfer_k" << p.poses << "," << r;
-        for (const std::string& name : MetricNames()) {
-          double value = NAN;
-          if (name == "compensated_mean_mm") value = p.compensated[r].mean_mm;
-          if (name == "compensated_max_mm") value = p.compensated[r].max_mm;
-          if (name == "compensated_rms_mm") value = p.compensated[r].rms_mm;
-          if (name == "geometric_mean_mm") value = p.geometric[r].mean_mm;
-          if (name == "geometric_max_mm") value = p.geometric[r].max_mm;
-          if (name == "nominal_mean_mm") value = p.nominal[r].mean_mm;
-          if (name == "nominal_max_mm") value = p.nominal[r].max_mm;
-          std::snprintf(buffer, sizeof(buffer), ",%.10g", value);
-          csv << (std::isnan(value) ? std::string(",") : std::string(buffer));
-        }
+        AppendStageCells(&p.nominal[r], &p.geometric[r], &p.compensated[r], &csv);
         csv << "\n";
       }
     }
