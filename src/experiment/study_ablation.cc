@@ -11,6 +11,42 @@
 #include "study.h"
 
 namespace idcal {
+
+std::string AblationAxisRefusal(const std::string& path, bool tuned) {
+  const std::string head = path.substr(0, path.find('.'));
+  if (path == "calibration.covariance") {
+    return "the fits of an ablation cell's splits never compute the covariance";
+  }
+  if (head == "calibration" || head == "residuals" || head == "diffusion" || head == "learners") {
+    return "";
+  }
+  if (head == "tuning") {
+    return tuned ? "" : "a tuning key changes an ablation cell only with ablation.tuned: true";
+  }
+  if (head == "data" || head == "split" || head == "seed") {
+    return "every ablation cell is evaluated on the primary study's data and splits (drawn with "
+           "seed), so an axis over '" + path + "' would repeat one result; run one config per "
+           "value instead (--set " + path + "=...)";
+  }
+  if (head == "threads") return "threads changes the speed of a run, not its results";
+  return "'" + path + "' is not a key of the pipeline an ablation cell evaluates (an axis is a "
+         "calibration, residuals, diffusion, learners or, with ablation.tuned, tuning key)";
+}
+
+AblationCellSetup AblationSetup(const ExperimentConfig& config, const ExperimentConfig& cell) {
+  LearnerSpec learner;
+  learner.name = config.ablation.learner;
+  for (const LearnerSpec& entry : config.learners) {
+    if (entry.name == config.ablation.learner) learner = entry;
+  }
+  AblationCellSetup setup{internal::SplitPipeline(cell, 0, -1), cell.tuning};
+  setup.pipeline.learner = learner;
+  for (const LearnerSpec& entry : cell.learners) {
+    if (entry.name == config.ablation.learner) setup.pipeline.learner = entry;  // an axis changed it
+  }
+  return setup;
+}
+
 namespace internal {
 namespace {
 
@@ -27,29 +63,19 @@ bool CellKeepsGeometry(const ExperimentConfig& config, const ExperimentConfig& c
 void EvaluateAblation(const ExperimentConfig& config, const StudyInputs& in,
                       const ProtocolOptions& protocol, ExperimentResults* results) {
   results->ablation_learner = config.ablation.learner;
-  LearnerSpec learner;
-  learner.name = config.ablation.learner;
-  for (const LearnerSpec& entry : config.learners) {
-    if (entry.name == config.ablation.learner) learner = entry;
-  }
-  PipelineConfig baseline = SplitPipeline(config, 0, -1);
-  baseline.learner = learner;
+  PipelineConfig baseline = AblationSetup(config, config).pipeline;
   baseline.diffusion.enabled = false;
-  ProtocolOptions tuned = protocol;
-  if (config.ablation.tuned) {
-    tuned.tuning = config.tuning;
-    tuned.tuning.num_threads = 1;
-  }
   results->ablation_baseline = RunProtocol(in.data, in.splits, baseline, protocol);
   for (const AblationCell& cell : AblationCells(config)) {
-    PipelineConfig p = SplitPipeline(cell.config, 0, -1);
-    p.learner = learner;
-    for (const LearnerSpec& entry : cell.config.learners) {
-      if (entry.name == config.ablation.learner) p.learner = entry;  // an axis may change it
+    const AblationCellSetup setup = AblationSetup(config, cell.config);
+    ProtocolOptions cell_protocol = protocol;
+    if (config.ablation.tuned) {
+      cell_protocol.tuning = setup.tuning;
+      cell_protocol.tuning.num_threads = 1;
     }
-    ProtocolOptions cell_protocol = tuned;
     if (!CellKeepsGeometry(config, cell.config)) cell_protocol.geometries = nullptr;
-    results->ablation.push_back({cell.settings, RunProtocol(in.data, in.splits, p, cell_protocol)});
+    results->ablation.push_back(
+        {cell.settings, RunProtocol(in.data, in.splits, setup.pipeline, cell_protocol)});
   }
 }
 
@@ -68,6 +94,8 @@ class AblationStudy final : public Study {
                                "' (an axis is a config key such as diffusion.mu, "
                                "diffusion.samples, learners)");
       }
+      const std::string refusal = AblationAxisRefusal(axis.first, config.ablation.tuned);
+      if (!refusal.empty()) config.Fail(field, "not an ablation axis: " + refusal);
       if (axis.second.empty()) config.Fail(field, "needs at least one value");
       cells *= static_cast<long long>(axis.second.size());
       if (cells > kMaxAblationCells) {

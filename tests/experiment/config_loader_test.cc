@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <string>
 
 #include "idcal/calibration/calibrator.h"
@@ -446,10 +447,11 @@ TEST(ConfigLoader, AblationAxesAreCheckedAsOverrides) {
   EXPECT_EQ(Texts(c.ablation.axes[1].second),
             std::vector<std::string>({"[{name: svr}]", "[{name: mlp}]"}));
   // A whole section may be an axis.
-  EXPECT_EQ(Texts(Parse("ablation: {split: [{kind: kfold}, {kind: loo}]}").ablation.axes[0].second)[1],
-            "{kind: loo}");
+  EXPECT_EQ(Texts(Parse("ablation: {diffusion: [{mu: 0.9}, {skew: none}]}").ablation.axes[0].second)[1],
+            "{skew: none}");
   // Quoted strings stay strings in the kept text.
-  EXPECT_EQ(Texts(Parse("ablation: {experiment: ['1.5']}").ablation.axes[0].second)[0], "\"1.5\"");
+  EXPECT_EQ(Texts(Parse("ablation: {calibration.robot: ['ur5']}").ablation.axes[0].second)[0],
+            "\"ur5\"");
   // The cells: every combination, each a whole config.
   const std::vector<AblationCell> cells = AblationCells(c);
   ASSERT_EQ(cells.size(), 4u);
@@ -474,6 +476,143 @@ TEST(ConfigLoader, AblationAxesAreCheckedAsOverrides) {
                    {"value -5", "[-1, 1000000]"});
 }
 
+// An axis that a cell would not apply is refused, naming it (issue 30: a grid over data.train,
+// split.train_size, split.kind or seed used to give every cell the same result).
+TEST(ConfigLoader, AblationAxesACellWouldNotApplyAreRefused) {
+  ExpectParseError("ablation:\n  data.train: [a.csv, b.csv]\n", 2, "ablation.data.train",
+                   {"not an ablation axis", "primary study's data and splits", "--set data.train"});
+  ExpectParseError("ablation:\n  split.train_size: [20, 30]\n", 2, "ablation.split.train_size",
+                   {"not an ablation axis"});
+  ExpectParseError("ablation:\n  split: [{kind: kfold}, {kind: loo}]\n", 2, "ablation.split",
+                   {"not an ablation axis"});
+  ExpectParseError("ablation:\n  seed: [1, 2]\n", 2, "ablation.seed", {"not an ablation axis"});
+  ExpectParseError("ablation:\n  threads: [1, 2]\n", 2, "ablation.threads", {"speed"});
+  ExpectParseError("ablation:\n  outputs.figures: [true, false]\n", 2, "ablation.outputs.figures",
+                   {"not a key of the pipeline"});
+  ExpectParseError("ablation:\n  tuning.inner_folds: [3, 4]\n", 2, "ablation.tuning.inner_folds",
+                   {"ablation.tuned: true"});
+}
+
+// Candidate YAML values of a declared field other than its current one, for the axis walk below.
+std::vector<std::string> CandidateValues(const DescribedField& field,
+                                         const std::vector<DescribedField>& all) {
+  static const std::map<std::string, std::vector<std::string>> kExplicit = {
+      {"calibration.terms", {"[{kind: compliance, joints: [2, 3]}]"}},
+      {"calibration.selection.candidates", {"[{kind: compliance, joints: [2, 3]}]"}},
+      {"calibration.robot", {"ur5"}},
+      {"calibration.base_link", {"world"}},
+      {"calibration.tip_link", {"wrist_3_link"}},
+      {"calibration.loss", {"huber:1.0"}},
+      {"calibration.fix", {"[base_tx]"}},
+      {"tuning.local_algorithm", {"LN_SBPLX"}},
+      {"calibration.tool_point", {"[0, 0, 100]"}},
+      {"learners", {"[{name: gbdt, max_depth: 2}]"}},
+      {"tuning.grid", {"{learner.max_depth: [4, 5]}"}},
+      {"tuning.space", {"[{key: learner.max_depth, kind: integer, lower: 2, upper: 4}]"}},
+      {"tuning.algorithm", {"GN_CRS2_LM"}},
+      {"tuning.learners", {"[gbdt]"}},
+  };
+  const auto it = kExplicit.find(field.path);
+  if (it != kExplicit.end()) return it->second;
+  const FieldSpec& s = field.spec;
+  std::vector<std::string> out;
+  switch (s.kind) {
+    case FieldKind::kBool:
+      out = {field.default_text == "true" ? "false" : "true"};
+      break;
+    case FieldKind::kInt:
+      out = {"1", "2", "3", "7", "10", "0", "-1", "50"};
+      break;
+    case FieldKind::kDouble:
+      out = {"0.5", "0.25", "0.9", "2.0", "1e-3", "10.0", "0.0", "100.0"};
+      break;
+    case FieldKind::kChoice:
+      out = s.choices;
+      break;
+    case FieldKind::kNumberList:
+      out = {"[0.5]", "[0.9, 0.8]", "[1, 2]", "[0.01, 0.1]"};
+      break;
+    case FieldKind::kIntList:
+      out = {"[2]", "[2, 3]", "[1, 2, 3]"};
+      break;
+    case FieldKind::kNameList:
+      for (const std::string& c : s.choices) out.push_back("[" + c + "]");
+      break;
+    case FieldKind::kSection:
+      for (const DescribedField& child : all) {  // one direct child field set in a map
+        const std::string prefix = field.path + ".";
+        if (child.path.rfind(prefix, 0) != 0) continue;
+        const std::string name = child.path.substr(prefix.size());
+        if (name.find_first_of(".[<") != std::string::npos) continue;
+        for (const std::string& v : CandidateValues(child, all)) {
+          out.push_back("{" + name + ": " + v + "}");
+        }
+      }
+      break;
+    default:
+      break;
+  }
+  return out;
+}
+
+// Every key an ablation accepts changes what its cells run (the pipeline or, for a tuned
+// ablation, the tuning options): the test walks every declared key, and a key the ablation
+// refuses is refused naming the axis.
+TEST(ConfigLoader, EveryAcceptedAblationAxisChangesWhatItsCellsRun) {
+  // The keys that act only beside another key get that key in their base config.
+  const std::string kGrid = "tuning: {method: grid, grid: {learner.max_depth: [2, 3]}}\n";
+  const std::string kUrdfRobot = "calibration: {robot: " + std::string(IDCAL_SOURCE_DIR) +
+                                 "/tests/data_files/urdf/ur10.urdf}\n";
+  const std::map<std::string, std::string> kBaseFor = {
+      {"calibration.base_link", kUrdfRobot + kGrid},
+      {"calibration.tip_link", kUrdfRobot + kGrid},
+      {"tuning.local_algorithm",
+       "tuning: {method: nlopt, local_evaluations: 5, space: [{key: learner.max_depth, kind: "
+       "integer, lower: 2, upper: 4}]}\n"},
+  };
+  const auto fingerprint = [](const ExperimentConfig& config, const ExperimentConfig& cell) {
+    AblationCellSetup setup = AblationSetup(config, cell);
+    return ToJsonText(setup.pipeline.ToTree(), 0) + ToJsonText(WriteTree(FieldsOf(&setup.tuning)), 0);
+  };
+  const std::vector<DescribedField> fields = DescribeObject(ExperimentConfig());
+  int accepted = 0, refused = 0;
+  for (const DescribedField& field : fields) {
+    if (!IsOverridableKey(field.path) || field.path.rfind("ablation", 0) == 0) continue;
+    const std::string axis = "ablation: {learner: gbdt, tuned: true, \"" + field.path + "\": [";
+    if (!AblationAxisRefusal(field.path, /*tuned=*/true).empty()) {
+      ++refused;
+      ExpectInputError([&] { Parse(axis + "null]}\n"); }, 1, "ablation." + field.path,
+                       {"not an ablation axis"});
+      continue;
+    }
+    ++accepted;
+    const auto extra = kBaseFor.find(field.path);
+    const std::string base = "learners: [{name: gbdt}]\n" +
+                             (extra != kBaseFor.end() ? extra->second : kGrid);
+    const ExperimentConfig plain = Parse(base);
+    const std::string reference = fingerprint(plain, plain);
+    std::string changed;
+    for (const std::string& value : CandidateValues(field, fields)) {
+      try {
+        const ExperimentConfig config = Parse(base + axis + value + "]}\n");
+        const std::vector<AblationCell> cells = AblationCells(config);
+        if (cells.size() == 1 && fingerprint(config, cells[0].config) != reference) {
+          changed = value;
+          break;
+        }
+      } catch (const InputError&) {
+        // not a valid value of this key here: try the next candidate
+      }
+    }
+    EXPECT_FALSE(changed.empty())
+        << "no value of the ablation axis '" << field.path
+        << "' changes the pipeline or tuning its cells run: apply it or refuse it "
+           "(AblationAxisRefusal)";
+  }
+  EXPECT_GT(accepted, 60);
+  EXPECT_GT(refused, 20);
+}
+
 // Every field of two configs (but the source file) must agree: every field is in the resolved
 // text, so equal texts (after the comment line) mean equal configs.
 void ExpectSameConfig(const ExperimentConfig& a, const ExperimentConfig& b) {
@@ -494,7 +633,7 @@ TEST(ConfigLoader, ResolvedYamlReadsBackToTheSameConfig) {
         std::string("experiment: '1.5'\ndata: {train: 'true'}\n"
                     "learners: [{name: gbdt, loss: huber, learning_rate: 1.0, n_estimators: 10}]\n"
                     "diffusion: {mu: [0.5, 0.123456789012345]}\n"
-                    "ablation: {experiment: ['2', x], split.train_fraction: [0.5]}\n")}) {
+                    "ablation: {calibration.robot: ['ur5', ur10], diffusion.mu: [0.5]}\n")}) {
     const ExperimentConfig config = Parse(yaml);
     const std::string resolved = ResolvedConfigYaml(config);
     const ExperimentConfig again = ParseExperimentConfig(resolved, "resolved.yaml");

@@ -45,6 +45,21 @@ std::vector<AblationCell> AblationCells(const ExperimentConfig& config);
 // Whether `path` is a key that a --set override or an ablation axis can address.
 bool IsOverridableKey(const std::string& path);
 
+// "" when an ablation axis over the key `path` is applied to its cells, else why it cannot be an
+// axis. A cell is evaluated on the primary study's data and splits, so only the pipeline's keys
+// (calibration, residuals, diffusion, learners; tuning when `tuned`) can vary: an axis over
+// data.*, split.*, seed or an output would give every cell the same result.
+std::string AblationAxisRefusal(const std::string& path, bool tuned);
+
+// What an ablation cell of `config` runs: the pipeline of its first model with the ablation
+// learner (the cell's entry of that name when an axis changes it), and the tuning options
+// (the cell's, used when ablation.tuned).
+struct AblationCellSetup {
+  PipelineConfig pipeline;
+  TuningOptions tuning;
+};
+AblationCellSetup AblationSetup(const ExperimentConfig& config, const ExperimentConfig& cell);
+
 // `config` with the key `path` of its tree set to `value` (named `origin` in messages) and
 // without its ablation section, read and checked as a config file is (the ablation's own checks
 // aside). Throws InputError.
