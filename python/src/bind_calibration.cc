@@ -35,12 +35,10 @@ void CheckRobotJoints(const CalibrationResult& r, const Eigen::MatrixXd& q, cons
                      std::to_string(r.model().NumJoints()) + " joints");
   }
   const RobotGeometry robot = r.pipeline.calibration.Robot();
-  for (Eigen::Index i = 0; i < q.rows(); ++i) {
-    const Eigen::VectorXd row = q.row(i).transpose();
-    const int j = robot.JointOutsideLimits(row);
-    if (j >= 0) {
-      throw InputError(what + ": row " + std::to_string(i) + ": " + robot.JointLimitMessage(j, row(j)));
-    }
+  int j = 0;
+  const int i = robot.FirstRowOutsideLimits(q, &j);
+  if (i >= 0) {
+    throw InputError(what + ": row " + std::to_string(i) + ": " + robot.JointLimitMessage(j, q(i, j)));
   }
 }
 

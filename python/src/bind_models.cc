@@ -50,13 +50,11 @@ void CheckJoints(const CompensationModel& model, const Eigen::MatrixXd& q, const
     throw InputError(what + ": " + std::to_string(q.cols()) + " columns, the model has " +
                      std::to_string(model.NumJoints()) + " joints");
   }
-  for (Eigen::Index i = 0; i < q.rows(); ++i) {
-    const Eigen::VectorXd row = q.row(i).transpose();
-    const int j = model.robot_geometry().JointOutsideLimits(row);
-    if (j >= 0) {
-      throw InputError(what + "[" + std::to_string(i) + ", " + std::to_string(j) + "]: " +
-                       model.robot_geometry().JointLimitMessage(j, row(j)));
-    }
+  int j = 0;
+  const int i = model.robot_geometry().FirstRowOutsideLimits(q, &j);
+  if (i >= 0) {
+    throw InputError(what + "[" + std::to_string(i) + ", " + std::to_string(j) + "]: " +
+                     model.robot_geometry().JointLimitMessage(j, q(i, j)));
   }
 }
 

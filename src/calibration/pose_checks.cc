@@ -66,13 +66,11 @@ void CheckJoints(const PoseDataset& data, const std::string& robot_name,
                      "data have " + std::to_string(data.NumJoints()) + " joints, robot '" +
                          robot_name + "' has " + std::to_string(robot.NumJoints()));
   }
-  for (int i = 0; i < data.NumPoses(); ++i) {
-    const Eigen::VectorXd q = data.q.row(i).transpose();
-    const int j = robot.JointOutsideLimits(q);
-    if (j >= 0) {
-      throw InputError(data.source, i < static_cast<int>(data.lines.size()) ? data.lines[i] : 0,
-                       "q" + std::to_string(j + 1), robot.JointLimitMessage(j, q(j)));
-    }
+  int j = 0;
+  const int i = robot.FirstRowOutsideLimits(data.q, &j);
+  if (i >= 0) {
+    throw InputError(data.source, i < static_cast<int>(data.lines.size()) ? data.lines[i] : 0,
+                     "q" + std::to_string(j + 1), robot.JointLimitMessage(j, data.q(i, j)));
   }
 }
 

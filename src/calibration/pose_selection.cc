@@ -54,7 +54,7 @@ Eigen::MatrixXd GeneratePoses(const RobotGeometry& robot, const PoseGenerationOp
   Rng rng(options.seed);
   Eigen::MatrixXd q(count, n);
   for (int j = 0; j < n; ++j) {
-    const double lo = robot.lower[j], hi = robot.upper[j];
+    const double lo = robot.LowerLimit(j), hi = robot.UpperLimit(j);
     if (options.sampling == PoseSampling::kUniform) {
       for (int i = 0; i < count; ++i) q(i, j) = rng.Uniform(lo, hi);
     } else {

@@ -187,16 +187,7 @@ std::vector<Eigen::Matrix3d> ReadTargetOrientations(const std::string& path,
 // Joint vectors q1..qn [rad] of a CSV, each within the limits of the bundle's robot (as training
 // poses must be). Throws InputError naming the file, line and joint.
 NumericColumns ReadJointTable(const std::string& path, const CompensationModel& model) {
-  NumericColumns joints = ReadNumericColumns(path, JointColumns(model.NumJoints()));
-  for (Eigen::Index i = 0; i < joints.values.rows(); ++i) {
-    const Eigen::VectorXd q = joints.values.row(i).transpose();
-    const int j = model.robot_geometry().JointOutsideLimits(q);
-    if (j >= 0) {
-      throw InputError(path, joints.lines[i], "q" + std::to_string(j + 1),
-                       model.robot_geometry().JointLimitMessage(j, q(j)));
-    }
-  }
-  return joints;
+  return ReadJointRows(path, model.robot_geometry());
 }
 
 }  // namespace

@@ -8,6 +8,8 @@
 
 #include "idcal/core/error.h"
 #include "idcal/core/run_directory.h"
+#include "idcal/data/numeric_table.h"
+#include "idcal/kinematics/robot_geometry.h"
 
 namespace idcal {
 namespace cli {
@@ -24,6 +26,20 @@ inline std::vector<std::string> JointColumns(int n) {
   std::vector<std::string> names;
   for (int j = 1; j <= n; ++j) names.push_back("q" + std::to_string(j));
   return names;
+}
+
+// The joint vectors q1..qn [rad] of a CSV (n = the robot's joints), each row under the joint rule
+// of the pose reader (RobotGeometry::FirstRowOutsideLimits). Throws InputError naming the file,
+// line and joint.
+inline NumericColumns ReadJointRows(const std::string& path, const RobotGeometry& robot) {
+  NumericColumns joints = ReadNumericColumns(path, JointColumns(robot.NumJoints()));
+  int j = 0;
+  const int i = robot.FirstRowOutsideLimits(joints.values, &j);
+  if (i >= 0) {
+    throw InputError(path, joints.lines[static_cast<size_t>(i)], "q" + std::to_string(j + 1),
+                     robot.JointLimitMessage(j, joints.values(i, j)));
+  }
+  return joints;
 }
 
 }  // namespace cli

@@ -141,7 +141,7 @@ int RunSelectPoses(const std::vector<std::string>& args, std::ostream& out) {
 
   NumericColumns candidates;
   if (!options.candidates.empty()) {
-    candidates = ReadNumericColumns(options.candidates, JointColumns(n));
+    candidates = ReadJointRows(options.candidates, robot);
   } else {
     candidates.values = GeneratePoses(robot, options.generate);
     for (long long i = 1; i <= options.generate.count; ++i) candidates.ids.push_back(i);
@@ -154,7 +154,7 @@ int RunSelectPoses(const std::vector<std::string>& args, std::ostream& out) {
     candidates = kept;
   }
   Eigen::MatrixXd keep;
-  if (!options.keep.empty()) keep = ReadNumericColumns(options.keep, JointColumns(n)).values;
+  if (!options.keep.empty()) keep = ReadJointRows(options.keep, robot).values;
   const PoseSelectionOptions& selection = options.selection;
   if (selection.count > candidates.values.rows()) {
     throw InputError("--count: " + std::to_string(selection.count) + " poses asked, only " +

@@ -35,13 +35,12 @@ BundleEvaluation EvaluateBundle(const CompensationModel& model, const PoseDatase
                      "the poses have " + std::to_string(data.NumJoints()) + " joints, the bundle " +
                          std::to_string(model.NumJoints()));
   }
-  for (int i = 0; i < m; ++i) {
-    const Eigen::VectorXd q = data.q.row(i).transpose();
-    const int j = model.robot_geometry().JointOutsideLimits(q);
-    if (j >= 0) {
-      throw InputError(data.source, data.lines[static_cast<size_t>(i)], "q" + std::to_string(j + 1),
-                       model.robot_geometry().JointLimitMessage(j, q(j)));
-    }
+  int joint = 0;
+  const int bad = model.robot_geometry().FirstRowOutsideLimits(data.q, &joint);
+  if (bad >= 0) {
+    throw InputError(data.source, data.lines[static_cast<size_t>(bad)],
+                     "q" + std::to_string(joint + 1),
+                     model.robot_geometry().JointLimitMessage(joint, data.q(bad, joint)));
   }
   const FittedPipeline& pipeline = model.pipeline();
   const GeometricFit& geometry = pipeline.geometry();

@@ -239,9 +239,23 @@ double RobotGeometry::McpcRotationAlpha(int i) const {
   return mcpc_rotation_alpha.empty() ? alpha[i] : mcpc_rotation_alpha[i];
 }
 
+double RobotGeometry::LowerLimit(int j) const { return std::max(lower[j], -kTwoPi); }
+double RobotGeometry::UpperLimit(int j) const { return std::min(upper[j], kTwoPi); }
+
 int RobotGeometry::JointOutsideLimits(const Eigen::VectorXd& q, double margin) const {
   for (int i = 0; i < NumJoints(); ++i) {
-    if (!(q(i) >= lower[i] - margin && q(i) <= upper[i] + margin)) return i;
+    if (!(q(i) >= LowerLimit(i) - margin && q(i) <= UpperLimit(i) + margin)) return i;
+  }
+  return -1;
+}
+
+int RobotGeometry::FirstRowOutsideLimits(const Eigen::MatrixXd& q, int* joint) const {
+  for (Eigen::Index i = 0; i < q.rows(); ++i) {
+    const int j = JointOutsideLimits(q.row(i).transpose());
+    if (j >= 0) {
+      *joint = j;
+      return static_cast<int>(i);
+    }
   }
   return -1;
 }
@@ -249,7 +263,7 @@ int RobotGeometry::JointOutsideLimits(const Eigen::VectorXd& q, double margin) c
 std::string RobotGeometry::JointLimitMessage(int joint, double value) const {
   char text[200];
   std::snprintf(text, sizeof(text), "q%d = %.6g rad is beyond the limits [%.6g, %.6g] rad of ",
-                joint + 1, value, lower[joint], upper[joint]);
+                joint + 1, value, LowerLimit(joint), UpperLimit(joint));
   std::string message = std::string(text) + joint_names[joint] + " (robot '" + name + "')";
   if (std::abs(value) > 2 * M_PI) message += ": are the angles in degrees?";
   return message;

@@ -17,9 +17,10 @@ namespace {
 void KeepWithinLimits(const RobotGeometry& robot, Eigen::VectorXd* q) {
   for (int j = 0; j < robot.NumJoints(); ++j) {
     double& v = (*q)(j);
-    if (v > robot.upper[j] && v - 2 * M_PI >= robot.lower[j]) v -= 2 * M_PI;
-    if (v < robot.lower[j] && v + 2 * M_PI <= robot.upper[j]) v += 2 * M_PI;
-    v = std::min(std::max(v, robot.lower[j]), robot.upper[j]);
+    const double lo = robot.LowerLimit(j), hi = robot.UpperLimit(j);
+    if (v > hi && v - 2 * M_PI >= lo) v -= 2 * M_PI;
+    if (v < lo && v + 2 * M_PI <= hi) v += 2 * M_PI;
+    v = std::min(std::max(v, lo), hi);
   }
 }
 

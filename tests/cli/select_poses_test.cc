@@ -75,5 +75,43 @@ TEST_F(SelectPoses, BadCandidatesAndImpossibleCountsExitWithTwo) {
   EXPECT_FALSE(std::filesystem::exists(Path("o.csv")));
 }
 
+// Issue 30: candidates and kept poses follow the pose reader's joint rule (radians, within the
+// robot's limits and +-2 pi), and generated candidates stay inside that range even when the
+// robot's limits are wider.
+TEST_F(SelectPoses, CandidatesKeptPosesAndGeneratedPosesFollowThePoseReadersJointRule) {
+  const std::string elbow = Write("elbow.csv", "id,q1,q2,q3,q4,q5,q6\n1,0,0,0,0,0,0\n"
+                                               "2,0.1,-1,3.5,0,0,0\n");
+  const std::string degrees = Write("deg.csv", "id,q1,q2,q3,q4,q5,q6\n1,21.4,-80,90,0,10,0\n");
+  const auto expect_bad = [&](std::vector<std::string> args, const std::vector<std::string>& parts) {
+    args.insert(args.begin(), "select-poses");
+    for (const char* a : {"--count", "1", "--out"}) args.push_back(a);
+    args.push_back(Path("o.csv"));
+    EXPECT_EQ(Run(args), 2) << args[2];
+    for (const std::string& part : parts) {
+      EXPECT_NE(err_.str().find(part), std::string::npos) << err_.str();
+    }
+  };
+  expect_bad({"--candidates", elbow}, {"elbow.csv:3", "q3 = 3.5 rad is beyond the limits"});
+  expect_bad({"--candidates", degrees}, {"deg.csv:2", "q1 = 21.4", "degrees"});
+  expect_bad({"--generate", "50", "--keep", elbow}, {"elbow.csv:3", "q3"});
+  EXPECT_FALSE(std::filesystem::exists(Path("o.csv")));
+
+  // A +-400 degree wrist and +-1e300 limits: generated joints stay within +-2 pi.
+  std::string robot = Slurp(testing_util::kSourceDir + "/robots/ur10.yaml");
+  const std::string wrist = "lower: -6.283185307179586, upper: 6.283185307179586}";
+  const size_t last = robot.rfind(wrist);
+  ASSERT_NE(last, std::string::npos);
+  robot.replace(last, wrist.size(), "lower: -6.98, upper: 6.98}");
+  const size_t first = robot.find(wrist);
+  robot.replace(first, wrist.size(), "lower: -1e300, upper: 1e300}");
+  const std::string wide = Write("wide.yaml", robot);
+  ASSERT_EQ(Run({"select-poses", "--robot", wide, "--generate", "3000", "--count", "30", "--out",
+                 Path("g.csv")}),
+            0)
+      << err_.str();
+  const NumericColumns chosen = ReadNumericColumns(Path("g.csv"), Joints());
+  EXPECT_LE(chosen.values.cwiseAbs().maxCoeff(), 2 * M_PI);
+}
+
 }  // namespace
 }  // namespace idcal

@@ -75,9 +75,17 @@ struct RobotGeometry {
   bool IsValid(std::string* error) const;
   // alpha used by the MCPC rotation of joint i (0-based).
   double McpcRotationAlpha(int i) const;
-  // The first joint (0-based) of q beyond its limits by more than `margin` rad (a NaN is beyond),
-  // or -1 when q is within them. q must have NumJoints() entries.
+  // The usable range of joint j (0-based): the robot's limits within +-2 pi, the range of every
+  // joint angle idcal reads (a pose file's angle beyond +-2 pi is refused as degrees).
+  double LowerLimit(int j) const;
+  double UpperLimit(int j) const;
+  // The first joint (0-based) of q beyond its usable range by more than `margin` rad (a NaN is
+  // beyond), or -1 when q is within it. q must have NumJoints() entries.
   int JointOutsideLimits(const Eigen::VectorXd& q, double margin = 0.0) const;
+  // The joint rule of every entry point that takes joint vectors (pose files, predict,
+  // compensate, evaluate, select-poses, Python): the first row of q (m x NumJoints()) with a joint
+  // outside its usable range, its joint in *joint; -1 when every row is valid.
+  int FirstRowOutsideLimits(const Eigen::MatrixXd& q, int* joint) const;
   // Why `value` is not a valid angle of `joint` (0-based): "q2 = -88.3 rad is beyond the limits
   // [-6.283, 6.283] rad of shoulder_lift_joint (robot 'ur10')", with a hint about degrees when
   // |value| > 2 pi.
