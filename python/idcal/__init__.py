@@ -46,25 +46,30 @@ def load_poses(path, dialect=None):
     return _idcal._load_poses(os.fspath(path), os.fspath(dialect) if dialect else "")
 
 
-def _csv_field(value):
-    if isinstance(value, (float, np.floating)):
-        return repr(float(value))  # shortest text that reads back the same double
-    return str(value)
-
-
-def _csv_text(columns, names):
-    rows = [",".join(names)]
-    for values in zip(*columns):
-        rows.append(",".join(_csv_field(v) for v in values))
-    return "\n".join(rows) + "\n"
+def _poses_from_columns(names, columns, source):
+    """Poses from named columns, read by the pose CSV's rules without going through CSV text:
+    numeric columns as numbers, integer columns as integers, anything else as text (which a
+    column with a role, such as q1 or meas_x, may not be)."""
+    given = []
+    for name, values in zip(names, columns):
+        a = np.asarray(values)
+        if a.ndim != 1:
+            raise InputError(f"{source}: column '{name}' has shape {a.shape}, expected one value per row")
+        if a.dtype.kind in "iu" and (a.size == 0 or (a.min() >= -2**63 and a.max() < 2**63)):
+            given.append((name, "i", a.astype(np.int64).tolist(), str(a.dtype)))
+        elif a.dtype.kind == "f":
+            given.append((name, "f", a.astype(np.float64).tolist(), str(a.dtype)))
+        else:
+            given.append((name, "t", ["" if v is None else str(v) for v in a.tolist()], str(a.dtype)))
+    return _idcal._poses_from_columns(given, source)
 
 
 def poses_from_arrays(q, measured, ids=None, extra=None, source="<arrays>"):
     """Poses from joint angles q (m x n, rad) and measured points (m x 3, mm).
 
     ``ids`` default to 1..m; ``extra`` is a dict of further numeric columns (temperature, ...).
-    The table goes through the pose CSV reader, so the same rules hold (unique integer ids,
-    finite numbers, ...); in messages line k + 2 is row k.
+    The columns are read by the pose CSV reader's rules (unique integer ids, finite numbers,
+    ...) without going through CSV text; in messages line k + 2 is row k.
     """
     q = as_matrix(q, "q")
     measured = as_matrix(measured, "measured")
@@ -75,21 +80,21 @@ def poses_from_arrays(q, measured, ids=None, extra=None, source="<arrays>"):
     if ids.shape != (m,):
         raise InputError(f"{source}: ids has shape {ids.shape}, expected ({m},)")
     names = ["id"] + [f"q{j + 1}" for j in range(q.shape[1])] + ["meas_x", "meas_y", "meas_z"]
-    columns = [ids.tolist()] + [q[:, j] for j in range(q.shape[1])] + [measured[:, c] for c in range(3)]
+    columns = [ids] + [q[:, j] for j in range(q.shape[1])] + [measured[:, c] for c in range(3)]
     for name, values in (extra or {}).items():
         values = np.asarray(values, dtype=np.float64)
         if values.shape != (m,):
             raise InputError(f"{source}: extra column '{name}' has shape {values.shape}, expected ({m},)")
         names.append(str(name))
         columns.append(values)
-    return _idcal._parse_poses_csv(_csv_text(columns, names), source)
+    return _poses_from_columns(names, columns, source)
 
 
 def poses_from_frame(frame, source="<DataFrame>"):
     """Poses from a pandas DataFrame with the pose CSV's columns (id, q1..qn, meas_x/y/z, ...)."""
     names = [str(c) for c in frame.columns]
-    columns = [frame[c].tolist() for c in frame.columns]
-    return _idcal._parse_poses_csv(_csv_text(columns, names), source)
+    columns = [frame.iloc[:, k].to_numpy() for k in range(len(names))]
+    return _poses_from_columns(names, columns, source)
 
 
 def _as_poses(data):

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <sstream>
+#include <tuple>
 
 #include "bindings.h"
 #include "idcal/core/error.h"
@@ -199,6 +200,29 @@ void BindData(py::module_& m) {
     std::istringstream in(text);
     return ParsePoseCsv(in, source);
   }, py::arg("text"), py::arg("source"));
+  // Columns (name, kind 'f' | 'i' | 't', values, dtype), as poses_from_frame / _arrays give them.
+  m.def("_poses_from_columns",
+        [](const std::vector<std::tuple<std::string, std::string, py::object, std::string>>& given,
+           const std::string& source) {
+          std::vector<PoseColumn> columns;
+          for (const auto& [name, kind, values, dtype] : given) {
+            PoseColumn c;
+            c.name = name;
+            c.dtype = dtype;
+            if (kind == "f") {
+              c.numbers = values.cast<std::vector<double>>();
+            } else if (kind == "i") {
+              c.kind = PoseColumn::kInteger;
+              c.integers = values.cast<std::vector<long long>>();
+            } else {
+              c.kind = PoseColumn::kText;
+              c.texts = values.cast<std::vector<std::string>>();
+            }
+            columns.push_back(std::move(c));
+          }
+          return PosesFromColumns(columns, source);
+        },
+        py::arg("columns"), py::arg("source"));
 
   py::class_<RobotGeometry>(m, "Robot",
                             "A serial robot's nominal description (standard DH table, joint names "

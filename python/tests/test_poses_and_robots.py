@@ -50,6 +50,31 @@ def test_dataframes_are_accepted_where_a_table_is_expected():
     assert result.usable
 
 
+def test_frames_do_not_go_through_csv_text():
+    """Issue 30: a text cell could add a pose ("x\\n999,<q>,<meas>,x" made 60 rows 61 poses) and
+    a comma in a text column failed without naming the column."""
+    pd = pytest.importorskip("pandas")
+    frame = pd.read_csv(UR10, float_precision="round_trip")
+    row = ",".join(str(v) for v in frame.iloc[0][["q1", "q2", "q3", "q4", "q5", "q6", "meas_x",
+                                                     "meas_y", "meas_z"]])
+    frame["note"] = ["x\n999," + row + ",x"] + ["a, b"] * 59
+    poses = idcal.poses_from_frame(frame)
+    assert poses.q.shape == (60, 6)
+    assert 999 not in poses.ids
+    np.testing.assert_array_equal(poses.q, idcal.load_poses(UR10).q)
+    # A joint column of text is refused naming it and its dtype.
+    bad = frame.copy()
+    bad["q3"] = bad["q3"].astype(str)
+    with pytest.raises(idcal.InputError) as e:
+        idcal.poses_from_frame(bad)
+    assert e.value.field == "q3" and "object" in str(e.value)
+    # Extra column names with commas or newlines stay names, not columns.
+    again = idcal.poses_from_arrays(poses.q, poses.measured, extra={"t,x": np.ones(60)})
+    assert again.q.shape == (60, 6) and again.extra["t,x"].shape == (60,)
+    with pytest.raises(idcal.InputError, match="control character"):
+        idcal.poses_from_arrays(poses.q, poses.measured, extra={"t\n1": np.ones(60)})
+
+
 def test_bad_tables_raise_input_errors_with_the_loaders_messages(tmp_path):
     with pytest.raises(idcal.InputError) as e:
         idcal.load_poses(tmp_path / "missing.csv")

@@ -48,4 +48,24 @@ void CheckTableLine(const std::string& source, int line, std::size_t bytes, std:
   }
 }
 
+bool ReadTableLine(std::istream& in, const std::string& source, int line_number, std::string* line) {
+  line->clear();
+  std::streambuf* buffer = in.rdbuf();
+  if (buffer == nullptr || !in.good()) return false;
+  for (;;) {
+    const int c = buffer->sbumpc();
+    if (c == std::char_traits<char>::eof()) {
+      in.setstate(std::ios::eofbit);
+      return !line->empty();
+    }
+    if (c == '\n') return true;
+    if (line->size() >= kMaxTableLineBytes) {
+      throw InputError(source, line_number, "", "a line of more than " +
+                                                    std::to_string(kMaxTableLineBytes) +
+                                                    " bytes (the limit)");
+    }
+    line->push_back(static_cast<char>(c));
+  }
+}
+
 }  // namespace idcal

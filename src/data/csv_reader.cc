@@ -49,10 +49,103 @@ int JointIndex(const std::string& name) {
   return k;
 }
 
-// Reads the CSV header and data rows, tracking line numbers and column positions.
+// Where the parser's records (the header, then the rows) come from.
+class RecordSource {
+ public:
+  virtual ~RecordSource() = default;
+  // The next record's fields and its 1-based line; false at the end.
+  virtual bool Next(std::vector<std::string>* fields, int* line) = 0;
+  // Called for each column the header gives a role (id, joints, points, groups).
+  virtual void CheckRoleColumn(const std::string& /*name*/, std::size_t /*position*/) const {}
+};
+
+// The non-blank lines of a CSV stream, split at commas (the line and field limits enforced
+// before a line is split).
+class CsvLines final : public RecordSource {
+ public:
+  CsvLines(std::istream& in, const std::string& source) : in_(in), source_(source) {}
+
+  bool Next(std::vector<std::string>* fields, int* line_number) override {
+    std::string line;
+    while (ReadTableLine(in_, source_, *line_number + 1, &line)) {
+      ++*line_number;
+      if (*line_number == 1 && line.compare(0, 3, "\xEF\xBB\xBF") == 0) line.erase(0, 3);
+      if (!line.empty() && line.back() == '\r') line.pop_back();
+      if (Trim(line).empty()) continue;
+      CheckTableLine(source_, *line_number, line.size(),
+                     1 + static_cast<std::size_t>(std::count(line.begin(), line.end(), ',')));
+      *fields = SplitFields(line);
+      return true;
+    }
+    return false;
+  }
+
+ private:
+  std::istream& in_;
+  const std::string& source_;
+};
+
+// Given columns (a DataFrame's): the header is their names, row k is "line" k + 2, and no text
+// is ever split, so a cell cannot add fields or rows. A column with a role must hold numbers.
+class GivenColumns final : public RecordSource {
+ public:
+  GivenColumns(const std::vector<PoseColumn>& columns, const std::string& source)
+      : columns_(columns), source_(source) {
+    for (const PoseColumn& c : columns_) {
+      if (c.Size() != columns_.front().Size()) {
+        throw InputError(source_, 0, c.name,
+                         "column '" + c.name + "' has " + std::to_string(c.Size()) +
+                             " values, column '" + columns_.front().name + "' " +
+                             std::to_string(columns_.front().Size()));
+      }
+    }
+    CheckTableLine(source_, 1, 0, columns_.size());
+  }
+
+  bool Next(std::vector<std::string>* fields, int* line) override {
+    fields->clear();
+    if (next_ == 0) {
+      for (const PoseColumn& c : columns_) fields->push_back(c.name);
+    } else {
+      if (columns_.empty() || next_ > columns_.front().Size()) return false;
+      char text[40];
+      const std::size_t r = next_ - 1;
+      for (const PoseColumn& c : columns_) {
+        if (c.kind == PoseColumn::kText) {
+          fields->push_back(c.texts[r]);
+        } else if (c.kind == PoseColumn::kInteger) {
+          fields->push_back(std::to_string(c.integers[r]));
+        } else {
+          std::snprintf(text, sizeof(text), "%.17g", c.numbers[r]);
+          fields->push_back(text);
+        }
+      }
+    }
+    *line = static_cast<int>(++next_);
+    return true;
+  }
+
+  void CheckRoleColumn(const std::string& name, std::size_t position) const override {
+    const PoseColumn& c = columns_[position];
+    if (c.kind == PoseColumn::kText) {
+      throw InputError(source_, 1, name,
+                       "column '" + name + "' holds " + (c.dtype.empty() ? "text" : c.dtype) +
+                           " values; idcal reads it as numbers (convert it, e.g. astype(float))");
+    }
+  }
+
+ private:
+  const std::vector<PoseColumn>& columns_;
+  const std::string& source_;
+  std::size_t next_ = 0;
+};
+
+// Reads the header and data rows of a record source, tracking line numbers and column
+// positions.
 class PoseCsvParser {
  public:
-  PoseCsvParser(std::istream& in, const std::string& source) : in_(in), source_(source) {}
+  PoseCsvParser(RecordSource& records, const std::string& source)
+      : records_(records), source_(source) {}
 
   PoseDataset Parse() {
     std::vector<std::string> header;
@@ -80,20 +173,8 @@ class PoseCsvParser {
   };
   static constexpr int kMaxPoints = 16;
 
-  // Reads the next non-blank line into fields; false at end of input.
-  bool NextRecord(std::vector<std::string>& fields) {
-    std::string line;
-    while (std::getline(in_, line)) {
-      ++line_number_;
-      if (line_number_ == 1 && line.compare(0, 3, "\xEF\xBB\xBF") == 0) line.erase(0, 3);
-      if (!line.empty() && line.back() == '\r') line.pop_back();
-      if (Trim(line).empty()) continue;
-      fields = SplitFields(line);
-      CheckTableLine(source_, line_number_, line.size(), fields.size());
-      return true;
-    }
-    return false;
-  }
+  // The next record; false at the end.
+  bool NextRecord(std::vector<std::string>& fields) { return records_.Next(&fields, &line_number_); }
 
   // Maps column names to positions; empty names are ignored, repeated names are an error.
   void IndexHeader(const std::vector<std::string>& header) {
@@ -181,7 +262,11 @@ class PoseCsvParser {
       if (group->columns) known.insert(group->columns->begin(), group->columns->end());
     }
     for (const auto& [name, position] : columns_) {
-      if (!known.count(position)) extras_.push_back({name, position, true, {}});
+      if (!known.count(position)) {
+        extras_.push_back({name, position, true, {}});
+      } else {
+        records_.CheckRoleColumn(name, position);
+      }
     }
     std::sort(extras_.begin(), extras_.end(),
               [](const Extra& a, const Extra& b) { return a.position < b.position; });
@@ -328,7 +413,7 @@ class PoseCsvParser {
     return values;
   }
 
-  std::istream& in_;
+  RecordSource& records_;
   const std::string& source_;
   int line_number_ = 0;
   int header_line_ = 0;
@@ -350,7 +435,14 @@ class PoseCsvParser {
 }  // namespace
 
 PoseDataset ParsePoseCsv(std::istream& in, const std::string& source_name) {
-  return PoseCsvParser(in, source_name).Parse();
+  CsvLines lines(in, source_name);
+  return PoseCsvParser(lines, source_name).Parse();
+}
+
+PoseDataset PosesFromColumns(const std::vector<PoseColumn>& columns,
+                             const std::string& source_name) {
+  GivenColumns given(columns, source_name);
+  return PoseCsvParser(given, source_name).Parse();
 }
 
 PoseDataset ReadPoseCsv(const std::string& path) {

@@ -116,7 +116,7 @@ class DialectReader {
   // The next line that is neither blank nor a comment, split into fields; false at the end.
   bool NextRecord(std::vector<std::string>* fields) {
     std::string line;
-    while (std::getline(in_, line)) {
+    while (ReadTableLine(in_, source_, line_ + 1, &line)) {
       ++line_;
       if (line_ == 1 && line.compare(0, 3, "\xEF\xBB\xBF") == 0) line.erase(0, 3);
       if (!line.empty() && line.back() == '\r') line.pop_back();
@@ -170,6 +170,7 @@ class DialectReader {
       }
       fields->push_back(std::move(field));
       if (i >= line.size()) return;
+      CheckTableLine(source_, line_, line.size(), fields->size() + 1);  // while splitting
       ++i;  // the delimiter
     }
   }

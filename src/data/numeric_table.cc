@@ -15,8 +15,11 @@
 namespace idcal {
 namespace {
 
-// The comma-separated cells of a line, spaces and tabs around each removed (a blank line has none).
-std::vector<std::string> SplitLine(std::string line) {
+// The comma-separated cells of line `number` of `path`, spaces and tabs around each removed (a
+// blank line has none); the line and field limits are checked before it is split.
+std::vector<std::string> SplitLine(std::string line, const std::string& path, int number) {
+  CheckTableLine(path, number, line.size(),
+                 1 + static_cast<size_t>(std::count(line.begin(), line.end(), ',')));
   if (!line.empty() && line.back() == '\r') line.pop_back();
   std::vector<std::string> cells;
   if (line.find_first_not_of(" \t") == std::string::npos) return cells;
@@ -39,10 +42,9 @@ NumericColumns ReadNumericColumns(const std::string& path, const std::vector<std
   std::ifstream in(path);
   if (!in) throw InputError(path, 0, "", "cannot open file");
   std::string line;
-  if (!std::getline(in, line)) throw InputError(path, 0, "", "file is empty");
+  if (!ReadTableLine(in, path, 1, &line)) throw InputError(path, 0, "", "file is empty");
   if (line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // a UTF-8 byte order mark
-  const std::vector<std::string> header = SplitLine(line);
-  CheckTableLine(path, 1, line.size(), header.size());
+  const std::vector<std::string> header = SplitLine(line, path, 1);
   if (exact_header && header != columns) {
     std::string want;
     for (const std::string& c : columns) want += (want.empty() ? "" : ",") + c;
@@ -70,9 +72,8 @@ NumericColumns ReadNumericColumns(const std::string& path, const std::vector<std
   table.header = header;
   std::vector<std::vector<double>> rows;
   std::unordered_map<long long, int> line_of_id;
-  for (int number = 2; std::getline(in, line); ++number) {
-    const std::vector<std::string> cells = SplitLine(line);
-    CheckTableLine(path, number, line.size(), cells.size());
+  for (int number = 2; ReadTableLine(in, path, number, &line); ++number) {
+    const std::vector<std::string> cells = SplitLine(line, path, number);
     if (cells.empty()) continue;
     if (cells.size() != header.size()) {
       throw InputError(path, number, "", "expected " + std::to_string(header.size()) +

@@ -274,7 +274,17 @@ TEST_F(Hardening, AnchorsNullsAndBlankLinesStayValid) {
 TEST_F(Hardening, InputLimitsAreEnforcedNamingTheFileAndLimit) {
   ExpectBadInput({"calibrate", "--train", Write("long.csv", std::string(2 << 20, 'a') + "\n"),
                   "--model", "dh", "--out", (dir_ / "o").string()},
-                 {"long.csv:1: a line of 2097152 bytes (limit 1048576)"});
+                 {"long.csv:1: a line of more than 1048576 bytes (the limit)"});
+  // The same limit in the joint-table and dialect readers (issue 30: enforced while reading).
+  ExpectBadInput({"predict", "--model", Bundle(), "--joints",
+                  Write("longq.csv", "id,q1,q2,q3,q4,q5,q6\n" + std::string(2 << 20, '1') + "\n"),
+                  "--out", (dir_ / "p.csv").string()},
+                 {"longq.csv:2: a line of more than 1048576 bytes"});
+  Write("d.yaml", "joints: {columns: [a, b, c, d, e, f]}\nposition: {columns: [x, y, z]}\n");
+  ExpectBadInput({"import", "--dialect", (dir_ / "d.yaml").string(), "--in",
+                  Write("raw.csv", "a,b,c,d,e,f,x,y,z\n" + std::string(1 << 19, ',') + "\n"),
+                  "--out", (dir_ / "i.csv").string()},
+                 {"raw.csv:2: 4097 fields (limit 4096)"});
   std::string wide = "id";
   for (int c = 0; c < 5000; ++c) wide += ",c" + std::to_string(c);
   ExpectBadInput({"predict", "--model", Bundle(), "--joints", Write("wide.csv", wide + "\n"),
@@ -282,7 +292,8 @@ TEST_F(Hardening, InputLimitsAreEnforcedNamingTheFileAndLimit) {
                  {"wide.csv:1: 5001 fields (limit 4096)"});
   ExpectBadInput({"config", "--check", Write("huge.yaml", "# " + std::string(17 << 20, 'x'))},
                  {"huge.yaml: a YAML file of", "(limit 16777216)"});
-  EXPECT_EQ(Entries(dir_), (std::set<std::string>{"long.csv", "wide.csv", "huge.yaml"}));
+  EXPECT_EQ(Entries(dir_), (std::set<std::string>{"long.csv", "wide.csv", "huge.yaml", "longq.csv",
+                                                  "d.yaml", "raw.csv"}));
 }
 
 // Issue 17: results that looked valid but were not.

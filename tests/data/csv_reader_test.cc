@@ -3,12 +3,15 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
 
 #include "idcal/core/error.h"
+#include "idcal/core/input_limits.h"
 
 namespace idcal {
 namespace {
@@ -255,6 +258,102 @@ TEST(ParsePoseCsvTest, IdMustBeAnInteger) {
 TEST(ParsePoseCsvTest, DuplicateId) {
   ExpectInputError(kHeader + "5,0,0,0,0,0\n6,0,0,0,0,0\n\n5,0,0,0,0,0\n", 5, "id",
                    "duplicate id 5 (first on line 2)");
+}
+
+// A stream of one endless line ('a' forever, up to `size` bytes), counting what was read.
+class EndlessLine : public std::streambuf {
+ public:
+  explicit EndlessLine(std::size_t size) : left_(size) {}
+  std::size_t consumed = 0;
+
+ protected:
+  int_type underflow() override {
+    if (left_ == 0) return traits_type::eof();
+    const std::size_t n = std::min(left_, sizeof(chunk_));
+    std::fill(chunk_, chunk_ + n, 'a');
+    setg(chunk_, chunk_, chunk_ + n);
+    left_ -= n;
+    consumed += n;
+    return traits_type::to_int_type(chunk_[0]);
+  }
+
+ private:
+  std::size_t left_;
+  char chunk_[4096];
+};
+
+// Issue 30: the line limit holds while the line is read (a 1 GiB line cost 3 GiB and 19.5 s).
+TEST(ParsePoseCsvTest, AnEndlessLineIsRefusedOnceTheLimitIsRead) {
+  EndlessLine buffer(std::size_t{256} << 20);
+  std::istream in(&buffer);
+  try {
+    ParsePoseCsv(in, kSource);
+    ADD_FAILURE() << "no InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 1);
+    EXPECT_NE(e.message().find("more than 1048576 bytes"), std::string::npos) << e.what();
+  }
+  EXPECT_LE(buffer.consumed, kMaxTableLineBytes + 8192);
+  // Commas: the field count is checked before the line is split.
+  ExpectInputError(kHeader + std::string(100000, ',') + "\n", 2, "", "100001 fields (limit 4096)");
+}
+
+// Issue 30: columns (a DataFrame's) are never written as CSV text, so a text cell holding a
+// newline and a comma cannot add a pose or a field; a column with a role must hold numbers.
+TEST(PosesFromColumnsTest, CellsCannotAddRowsAndRoleColumnsMustBeNumbers) {
+  const auto numbers = [](const std::string& name, std::vector<double> v) {
+    PoseColumn c;
+    c.name = name;
+    c.numbers = std::move(v);
+    return c;
+  };
+  PoseColumn id;
+  id.name = "id";
+  id.kind = PoseColumn::kInteger;
+  id.integers = {1, 2};
+  PoseColumn note;
+  note.name = "note";
+  note.kind = PoseColumn::kText;
+  note.texts = {"x\n999,0.1,0.2,1,2,3,x", "y"};
+  std::vector<PoseColumn> columns = {id,
+                                     numbers("q1", {0.1, 0.2}),
+                                     numbers("q2", {0.3, 0.4}),
+                                     numbers("meas_x", {1, 2}),
+                                     numbers("meas_y", {3, 4}),
+                                     numbers("meas_z", {5, 6}),
+                                     numbers("temperature", {20.5, 21}),
+                                     note};
+  const PoseDataset poses = PosesFromColumns(columns, "frame");
+  EXPECT_EQ(poses.NumPoses(), 2);
+  EXPECT_EQ(poses.ids, (std::vector<long long>{1, 2}));
+  EXPECT_EQ(poses.extra_names, (std::vector<std::string>{"temperature"}));
+  EXPECT_EQ(poses.q(1, 1), 0.4);
+  EXPECT_EQ(poses.lines, (std::vector<int>{2, 3}));
+  // A text joint column is refused naming it, whatever its cells hold.
+  std::vector<PoseColumn> text_joint = columns;
+  text_joint[2].kind = PoseColumn::kText;
+  text_joint[2].texts = {"0.3", "0.4"};
+  text_joint[2].dtype = "object";
+  try {
+    PosesFromColumns(text_joint, "frame");
+    ADD_FAILURE() << "no InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "q2");
+    EXPECT_NE(e.message().find("holds object values"), std::string::npos) << e.what();
+  }
+  // Unequal lengths and non-finite numbers, named.
+  std::vector<PoseColumn> ragged = columns;
+  ragged[3].numbers.push_back(7);
+  EXPECT_THROW(PosesFromColumns(ragged, "frame"), InputError);
+  std::vector<PoseColumn> nan = columns;
+  nan[4].numbers[1] = std::nan("");
+  try {
+    PosesFromColumns(nan, "frame");
+    ADD_FAILURE() << "no InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "meas_y");
+    EXPECT_EQ(e.line(), 3);
+  }
 }
 
 TEST(ReadPoseCsvTest, MissingFile) {

@@ -4,6 +4,7 @@
 #define IDCAL_CORE_INPUT_LIMITS_H_
 
 #include <cstddef>
+#include <istream>
 #include <string>
 
 namespace idcal {
@@ -26,6 +27,11 @@ std::string ReadTextFile(const std::string& path, std::size_t max_bytes, const s
 
 // InputError(source, line) when a table line or its field count exceeds the limits above.
 void CheckTableLine(const std::string& source, int line, std::size_t bytes, std::size_t fields);
+
+// Reads the next line of a table (up to '\n', which is dropped) into *line; false at the end of
+// the input. The line limit is enforced while reading: a longer line is an InputError(source,
+// line_number) once kMaxTableLineBytes bytes have been read, whatever its length.
+bool ReadTableLine(std::istream& in, const std::string& source, int line_number, std::string* line);
 
 }  // namespace idcal
 

@@ -2,8 +2,10 @@
 #ifndef IDCAL_DATA_CSV_READER_H_
 #define IDCAL_DATA_CSV_READER_H_
 
+#include <cstddef>
 #include <istream>
 #include <string>
+#include <vector>
 
 #include "idcal/data/dataset.h"
 
@@ -22,6 +24,26 @@ PoseDataset ReadPoseCsv(const std::string& path);
 
 // The same, reading from a stream; source_name is used in messages and stored in the result.
 PoseDataset ParsePoseCsv(std::istream& in, const std::string& source_name);
+
+// One column of a pose table given as columns (a pandas DataFrame's): its name and values, as
+// numbers, integers or text (`dtype` names the source's type in messages).
+struct PoseColumn {
+  enum Kind { kNumber, kInteger, kText };
+  std::string name;
+  Kind kind = kNumber;
+  std::vector<double> numbers;
+  std::vector<long long> integers;
+  std::vector<std::string> texts;
+  std::string dtype;
+  std::size_t Size() const {
+    return kind == kText ? texts.size() : kind == kInteger ? integers.size() : numbers.size();
+  }
+};
+
+// A pose table given as columns, read by the rules of the pose CSV (the same column names and
+// checks; row k is reported as line k + 2). Nothing is written or split as text: a cell cannot
+// add fields or rows, and a column with a role (id, q*, meas_*, the groups) must not be text.
+PoseDataset PosesFromColumns(const std::vector<PoseColumn>& columns, const std::string& source_name);
 
 // The poses as a pose CSV that ReadPoseCsv reads back to the same numbers (17 significant
 // digits): id, q1..qn, the measured points, the optional groups and the extras the data set has.
