@@ -301,19 +301,28 @@ struct BodyMass {
   bool has_inertial = false;
 };
 
-void AddBody(const urdf::ModelInterface& model, const urdf::LinkConstSharedPtr& link,
-             const Eigen::Isometry3d& joint_T_link, BodyMass* body) {
-  if (link->inertial != nullptr) {
-    const urdf::Vector3& c = link->inertial->origin.position;
-    body->mass += link->inertial->mass;
-    body->moment += link->inertial->mass *
-                    (joint_T_link * (kMmPerMetre * Eigen::Vector3d(c.x, c.y, c.z)));
-    body->has_inertial = true;
-  }
-  for (const urdf::JointSharedPtr& joint : link->child_joints) {
-    if (joint->type != urdf::Joint::FIXED) continue;
-    AddBody(model, model.getLink(joint->child_link_name),
-            joint_T_link * ToIsometry(joint->parent_to_joint_origin_transform), body);
+// An explicit stack, not recursion: a fixed branch may be as deep as the file is long (a
+// 100,000-link branch overflowed the call stack).
+void AddBody(const urdf::ModelInterface& model, const urdf::LinkConstSharedPtr& start,
+             const Eigen::Isometry3d& start_T, BodyMass* body) {
+  std::vector<std::pair<urdf::LinkConstSharedPtr, Eigen::Isometry3d>> stack = {{start, start_T}};
+  while (!stack.empty()) {
+    const auto [link, joint_T_link] = stack.back();
+    stack.pop_back();
+    if (link->inertial != nullptr) {
+      const urdf::Vector3& c = link->inertial->origin.position;
+      body->mass += link->inertial->mass;
+      body->moment += link->inertial->mass *
+                      (joint_T_link * (kMmPerMetre * Eigen::Vector3d(c.x, c.y, c.z)));
+      body->has_inertial = true;
+    }
+    // Children pushed last to first: visited in the order of the file, as a recursion would.
+    for (auto it = link->child_joints.rbegin(); it != link->child_joints.rend(); ++it) {
+      const urdf::JointSharedPtr& joint = *it;
+      if (joint->type != urdf::Joint::FIXED) continue;
+      stack.emplace_back(model.getLink(joint->child_link_name),
+                         joint_T_link * ToIsometry(joint->parent_to_joint_origin_transform));
+    }
   }
 }
 

@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include "idcal/core/error.h"
+#include "idcal/core/input_limits.h"
 #include "idcal/kinematics/chain_to_dh.h"
 #include "idcal/kinematics/joint_chain.h"
 #include "idcal/kinematics/kinematics_export.h"
@@ -149,6 +150,32 @@ TEST(UrdfRobot, ThreeJointTableLimitsAndMasses) {
   EXPECT_LT((g.links[0].com - Eigen::Vector3d(20, -50, 10)).norm(), 1e-9);
   EXPECT_LT((g.links[1].com - Eigen::Vector3d(-212.5, 0, 0)).norm(), 1e-9);
   EXPECT_LT((g.links[2].com - Eigen::Vector3d(0, 0, 112.5)).norm(), 1e-9);
+}
+
+// Issue 30: a 100,000-link fixed branch (11 MB, under the 16 MiB file limit) overflowed the call
+// stack of the recursive body walk; the walk is iterative, and every link of the branch counts.
+TEST(UrdfRobot, ADeepFixedBranchIsWalkedWithoutRecursion) {
+  std::string text = ReadText(kDir + "three_joint.urdf");
+  constexpr int kDepth = 100000;
+  std::string branch;
+  std::string parent = "mount";
+  for (int k = 0; k < kDepth; ++k) {
+    const std::string name = "b" + std::to_string(k);
+    const std::string inertial =  // the last link only: the walk must reach it
+        k + 1 < kDepth ? "" : "<inertial><mass value=\"0.5\"/><inertia ixx=\"0\" ixy=\"0\" "
+                              "ixz=\"0\" iyy=\"0\" iyz=\"0\" izz=\"0\"/></inertial>";
+    branch += "<link name=\"" + name + "\">" + inertial + "</link><joint name=\"f" +
+              std::to_string(k) + "\" type=\"fixed\"><parent link=\"" + parent +
+              "\"/><child link=\"" + name + "\"/></joint>\n";
+    parent = name;
+  }
+  const size_t end = text.rfind("</robot>");
+  ASSERT_NE(end, std::string::npos);
+  text.insert(end, branch);
+  ASSERT_LT(text.size(), kMaxTextFileBytes);
+  const RobotGeometry g = ParseUrdfRobot(text, "deep.urdf");
+  ASSERT_EQ(g.links.size(), 3u);
+  EXPECT_NEAR(g.links[2].mass, 2.5, 1e-12);
 }
 
 TEST(UrdfRobot, IiwaLikeArmHasItsAlternatingTable) {
