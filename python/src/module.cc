@@ -274,6 +274,8 @@ PYBIND11_MODULE(_idcal, m) {
       instance.attr("field") = e.field();
       instance.attr("message") = e.message();
       PyErr_SetObject(input_error.ptr(), instance.ptr());
+    } catch (const idcal::IoError& e) {
+      PyErr_SetString(PyExc_OSError, e.what());  // a full disk, a read-only directory
     }
   });
   idcal::python::BindData(m);

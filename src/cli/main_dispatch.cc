@@ -33,7 +33,8 @@ const char kUsage[] =
     "  select-poses  which poses to measure: observability-optimal choice from candidates\n"
     "\n"
     "Run 'idcal <command> --help' for the flags of a command; 'idcal --version' for the version.\n"
-    "Exit status: 0 success, 2 bad input (flags, configs, data), 1 internal failure.\n";
+    "Exit status: 0 success, 2 bad input (flags, configs, data), 1 internal or I/O failure (a\n"
+    "full disk, a read-only directory: the message gives the system's reason).\n";
 
 }  // namespace
 
@@ -76,6 +77,9 @@ int Main(const std::vector<std::string>& args, std::ostream& out, std::ostream& 
   } catch (const InputError& e) {
     err << "idcal: error: " << e.what() << "\n";
     return kExitBadInput;
+  } catch (const IoError& e) {
+    err << "idcal: error: " << e.what() << "\n";
+    return kExitInternal;
   } catch (const std::bad_alloc&) {
     err << "idcal: internal error: out of memory\n";
     return kExitInternal;

@@ -1,5 +1,6 @@
 #include "idcal/core/error.h"
 
+#include <cstring>
 #include <utility>
 
 namespace idcal {
@@ -54,5 +55,9 @@ InputError::InputError(std::string file, int line, std::string field, std::strin
 
 InputError::InputError(std::string message)
     : std::runtime_error(Printable(message)), message_(std::move(message)) {}
+
+IoError::IoError(const std::string& path, const std::string& action, int error_number)
+    : std::runtime_error("cannot " + action + " '" + Printable(path) + "': " +
+                         std::strerror(error_number)) {}
 
 }  // namespace idcal

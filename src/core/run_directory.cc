@@ -1,7 +1,7 @@
 #include "idcal/core/run_directory.h"
 
 #include <fcntl.h>
-#include <signal.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -72,12 +72,38 @@ std::vector<std::string> CreateParents(const fs::path& path, const std::string& 
     std::error_code ec;
     if (!fs::create_directory(p, ec) && ec) {
       for (auto it = created.rbegin(); it != created.rend(); ++it) fs::remove(*it, ec);
-      throw InputError(path.string(), 0, "",
-                       "cannot create directory '" + p.string() + "': " + ec.message());
+      throw IoError(p.string(), "create the directory", ec.value());
     }
     created.push_back(p.string());
   }
   return created;
+}
+
+// Writes all of `content` to `fd`; false with errno set on failure.
+bool WriteAll(int fd, const std::string& content) {
+  for (size_t written = 0; written < content.size();) {
+    const ssize_t n = ::write(fd, content.data() + written, content.size() - written);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      return false;
+    }
+    written += static_cast<size_t>(n);
+  }
+  return true;
+}
+
+// Writes `content` to the new file `path` (which must not exist: O_EXCL | O_NOFOLLOW), mode
+// 0644, closed and flushed; on failure removes it and throws IoError with the system's reason.
+void WriteNewFile(const std::string& path, const std::string& content) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+  if (fd < 0) throw IoError(path, "create", errno);
+  int error = 0;
+  if (!WriteAll(fd, content)) error = errno;
+  if (::close(fd) != 0 && error == 0) error = errno;
+  if (error != 0) {
+    ::unlink(path.c_str());
+    throw IoError(path, "write", error);
+  }
 }
 
 // Removes the directories CreateParents made, innermost first, where they are empty.
@@ -88,69 +114,63 @@ void RemoveCreated(const std::vector<std::string>& created) noexcept {
   }
 }
 
-// Whether process `pid` exists (a process of another user counts).
-bool ProcessAlive(long pid) {
-  return pid > 0 && (::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM);
-}
-
-// The process id in "<stem>.tmp-<pid>-<n>" or "<stem>.lock" contents, or -1.
-long ParsePid(const std::string& text) {
-  if (text.empty() || text.size() > 12) return -1;
-  long pid = 0;
-  for (const char c : text) {
-    if (c < '0' || c > '9') return -1;
-    pid = pid * 10 + (c - '0');
-  }
-  return pid;
-}
-
-// Removes the staging directories "<target>.tmp-<pid>-<n>" of processes that no longer run (a
-// run killed by SIGKILL cannot remove its own).
+// Removes the staging directories "<target>.tmp-<pid>-<n>": called with the target's lock held,
+// so every one of them belongs to a run that ended without removing it (killed by SIGKILL).
 void RemoveStaleStaging(const fs::path& target) {
   const fs::path parent = target.parent_path().empty() ? fs::path(".") : target.parent_path();
   const std::string prefix = target.filename().string() + ".tmp-";
   std::error_code ec;
+  const auto digits = [](const std::string& s) {
+    return !s.empty() && s.size() <= 20 && s.find_first_not_of("0123456789") == std::string::npos;
+  };
   for (fs::directory_iterator it(parent, ec), end; !ec && it != end; it.increment(ec)) {
     const std::string name = it->path().filename().string();
     if (name.compare(0, prefix.size(), prefix) != 0) continue;
     const size_t dash = name.find('-', prefix.size());
-    if (dash == std::string::npos) continue;
-    const long pid = ParsePid(name.substr(prefix.size(), dash - prefix.size()));
-    if (pid > 0 && !ProcessAlive(pid)) {
-      std::error_code remove_ec;
-      fs::remove_all(it->path(), remove_ec);
+    if (dash == std::string::npos || !digits(name.substr(prefix.size(), dash - prefix.size())) ||
+        !digits(name.substr(dash + 1))) {
+      continue;  // not a staging directory's name
     }
+    std::error_code remove_ec;
+    fs::remove_all(it->path(), remove_ec);
   }
 }
 
-// Claims "<target>.lock" for this process: created exclusively with our pid in it. A lock whose
-// process is gone is taken over; one held by a live process is an InputError, raised before any
-// work is done.
-std::string ClaimLock(const std::string& target) {
-  const std::string lock = target + ".lock";
-  for (int attempt = 0; attempt < 2; ++attempt) {
-    const int fd = ::open(lock.c_str(), O_WRONLY | O_CREAT | O_EXCL, 0644);
-    if (fd >= 0) {
-      const std::string pid = std::to_string(::getpid());
-      const bool written = ::write(fd, pid.data(), pid.size()) == static_cast<ssize_t>(pid.size());
+// Claims "<target>.lock" for this process with an exclusive flock held on its open descriptor
+// (returned) until ReleaseLock. A lock file whose process has ended holds no flock and is taken
+// over; one locked by a running process is an InputError, raised before any work is done. The
+// file is re-checked after locking, since the holder unlinks it when it ends.
+int ClaimLock(const std::string& target, const std::string& lock) {
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    const int fd = ::open(lock.c_str(), O_RDWR | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0644);
+    if (fd < 0) throw IoError(lock, "create the lock file", errno);
+    if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+      const int error = errno;
+      char text[32] = {0};
+      const ssize_t n = ::pread(fd, text, sizeof(text) - 1, 0);
       ::close(fd);
-      if (written) return lock;
-      ::unlink(lock.c_str());
-      break;
-    }
-    if (errno != EEXIST) break;
-    std::ifstream in(lock);
-    std::string text;
-    std::getline(in, text);
-    const long holder = ParsePid(text);
-    if (holder > 0 && ProcessAlive(holder)) {
+      if (error != EWOULDBLOCK) throw IoError(lock, "lock", error);
+      const std::string holder = n > 0 ? std::string(text, static_cast<size_t>(n)) : "unknown";
       throw InputError(target, 0, "",
-                       "an idcal process (pid " + text + ") is already writing this output directory");
+                       "an idcal process (pid " + holder + ") is already writing this output "
+                       "directory (it holds '" + lock + "')");
     }
-    ::unlink(lock.c_str());  // stale: its process is gone
+    struct stat held {}, named {};
+    if (::fstat(fd, &held) == 0 && ::stat(lock.c_str(), &named) == 0 && held.st_dev == named.st_dev &&
+        held.st_ino == named.st_ino) {
+      const std::string pid = std::to_string(::getpid());
+      if (::ftruncate(fd, 0) != 0 || ::pwrite(fd, pid.data(), pid.size(), 0) !=
+                                         static_cast<ssize_t>(pid.size())) {
+        const int error = errno;
+        ::unlink(lock.c_str());
+        ::close(fd);
+        throw IoError(lock, "write the lock file", error);
+      }
+      return fd;
+    }
+    ::close(fd);  // the holder removed the file as it ended: lock the one now under the name
   }
-  throw InputError(target, 0, "", "cannot create the lock file '" + lock + "': " +
-                                      std::strerror(errno));
+  throw InputError(target, 0, "", "cannot claim the lock file '" + lock + "': it keeps changing");
 }
 
 // The InputError raised when final_path may not be replaced.
@@ -183,35 +203,16 @@ void WriteOutputFile(const std::string& path, const std::string& content) {
   // A new file of a unique name beside the output (mkstemp: O_CREAT | O_EXCL, so a file or link
   // planted under any name is never opened or written through), then renamed into place.
   std::string part = path + ".part-XXXXXX";
-  std::string failure;
   const int fd = ::mkstemp(part.data());
-  if (fd < 0) {
-    throw InputError(path, 0, "", "cannot create a staging file beside it: " +
-                                      std::string(std::strerror(errno)));
-  }
-  for (size_t written = 0; written < content.size();) {
-    const ssize_t n = ::write(fd, content.data() + written, content.size() - written);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      failure = "cannot write '" + part + "': " + std::strerror(errno);
-      break;
-    }
-    written += static_cast<size_t>(n);
-  }
-  if (::fchmod(fd, 0644) != 0 && failure.empty()) {
-    failure = "cannot set the mode of '" + part + "': " + std::strerror(errno);
-  }
-  if (::close(fd) != 0 && failure.empty()) {
-    failure = "cannot write '" + part + "': " + std::strerror(errno);
-  }
-  std::error_code ec;
-  if (failure.empty()) {
-    fs::rename(part, path, ec);
-    if (ec) failure = "cannot rename '" + part + "' into place: " + ec.message();
-  }
-  if (failure.empty()) return;
-  fs::remove(part, ec);
-  throw InputError(path, 0, "", failure);
+  if (fd < 0) throw IoError(path, "create a staging file beside", errno);
+  int error = 0;
+  if (!WriteAll(fd, content)) error = errno;
+  if (::fchmod(fd, 0644) != 0 && error == 0) error = errno;
+  if (::close(fd) != 0 && error == 0) error = errno;
+  if (error == 0 && ::rename(part.c_str(), path.c_str()) != 0) error = errno;
+  if (error == 0) return;
+  ::unlink(part.c_str());
+  throw IoError(path, "write", error);
 }
 
 RunDirectory RunDirectory::Create(const std::string& final_path, bool force) {
@@ -226,9 +227,10 @@ RunDirectory RunDirectory::Create(const std::string& final_path, bool force) {
     }
   }
   std::vector<std::string> created = CreateParents(target, "output directory");
-  std::string lock;
+  const std::string lock = target + ".lock";
+  int lock_fd = -1;
   try {
-    lock = ClaimLock(target);
+    lock_fd = ClaimLock(target, lock);
   } catch (...) {
     RemoveCreated(created);
     throw;
@@ -242,12 +244,14 @@ RunDirectory RunDirectory::Create(const std::string& final_path, bool force) {
     if (fs::create_directory(staging, ec)) {
       RunDirectory run(target, std::move(staging), force, std::move(created));
       run.lock_path_ = lock;
+      run.lock_fd_ = lock_fd;
       return run;
     }
     if (ec) {
       ::unlink(lock.c_str());
+      ::close(lock_fd);
       RemoveCreated(created);
-      throw InputError(target, 0, "", "cannot create the output directory: " + ec.message());
+      throw IoError(staging, "create the staging directory", ec.value());
     }
   }
 }
@@ -265,9 +269,12 @@ RunDirectory::RunDirectory(RunDirectory&& other) noexcept
       staging_path_(std::move(other.staging_path_)),
       created_parents_(std::move(other.created_parents_)),
       lock_path_(std::move(other.lock_path_)),
+      lock_fd_(other.lock_fd_),
       force_(other.force_),
       active_(other.active_) {
   other.active_ = false;
+  other.lock_path_.clear();
+  other.lock_fd_ = -1;
 }
 
 RunDirectory& RunDirectory::operator=(RunDirectory&& other) noexcept {
@@ -276,15 +283,22 @@ RunDirectory& RunDirectory::operator=(RunDirectory&& other) noexcept {
     final_path_ = std::move(other.final_path_);
     staging_path_ = std::move(other.staging_path_);
     created_parents_ = std::move(other.created_parents_);
+    ReleaseLock();
     lock_path_ = std::move(other.lock_path_);
+    lock_fd_ = other.lock_fd_;
     force_ = other.force_;
     active_ = other.active_;
     other.active_ = false;
+    other.lock_path_.clear();
+    other.lock_fd_ = -1;
   }
   return *this;
 }
 
-RunDirectory::~RunDirectory() { RemoveStaging(); }
+RunDirectory::~RunDirectory() {
+  RemoveStaging();
+  ReleaseLock();
+}
 
 void RunDirectory::RemoveStaging() noexcept {
   if (!active_) return;
@@ -295,9 +309,12 @@ void RunDirectory::RemoveStaging() noexcept {
   active_ = false;
 }
 
+// The file is removed while the flock is still held, then the descriptor closed (which drops it).
 void RunDirectory::ReleaseLock() noexcept {
   if (!lock_path_.empty()) ::unlink(lock_path_.c_str());
   lock_path_.clear();
+  if (lock_fd_ >= 0) ::close(lock_fd_);
+  lock_fd_ = -1;
 }
 
 void RunDirectory::CheckActive(const char* what) const {
@@ -311,23 +328,16 @@ std::string RunDirectory::Path(const std::string& name) const {
 
 void RunDirectory::WriteFile(const std::string& name, const std::string& content) {
   const fs::path path = Path(name);
-  const fs::path part = path.string() + ".part";
+  const std::string part = path.string() + ".part";
   std::error_code ec;
   fs::create_directories(path.parent_path(), ec);
-  {
-    std::ofstream out(part, std::ios::binary | std::ios::trunc);
-    out.write(content.data(), static_cast<std::streamsize>(content.size()));
-    out.flush();
-    out.close();
-    if (!out) {
-      fs::remove(part, ec);
-      throw std::runtime_error("cannot write " + part.string());
-    }
-  }
-  fs::rename(part, path, ec);
-  if (ec) {
-    fs::remove(part, ec);
-    throw std::runtime_error("cannot rename " + part.string() + " to " + path.string());
+  if (ec) throw IoError(path.parent_path().string(), "create the directory", ec.value());
+  ::unlink(part.c_str());  // left by an earlier failed write of this name
+  WriteNewFile(part, content);
+  if (::rename(part.c_str(), path.c_str()) != 0) {
+    const int error = errno;
+    ::unlink(part.c_str());
+    throw IoError(path.string(), "write", error);
   }
 }
 

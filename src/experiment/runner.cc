@@ -304,6 +304,10 @@ RunReport RunExperiment(const RunOptions& options) {
     // Bad input writes nothing, wherever it is found: no DIR.failed-* for an input error.
     run.Abandon();
     throw;
+  } catch (const IoError&) {
+    // Neither does a failed write (a full disk): nothing half-written is kept.
+    run.Abandon();
+    throw;
   } catch (const std::exception& e) {
     const std::string failed = run.CommitAsFailed(std::string("internal failure: ") + e.what());
     throw std::runtime_error(std::string(e.what()) +

@@ -1,5 +1,7 @@
 // The hardening audit's defects (issue 14), each as a regression test of the command line: hostile
 // configs, output paths, joint inputs, tampered bundles and valid input that must stay accepted.
+#include <signal.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -294,6 +296,42 @@ TEST_F(Hardening, InputLimitsAreEnforcedNamingTheFileAndLimit) {
                  {"huge.yaml: a YAML file of", "(limit 16777216)"});
   EXPECT_EQ(Entries(dir_), (std::set<std::string>{"long.csv", "wide.csv", "huge.yaml", "longq.csv",
                                                   "d.yaml", "raw.csv"}));
+}
+
+// Issue 30, item 15: a write the system refuses (a full disk; here a file-size limit, which fails
+// the same writes part-way) is exit 1 for every command, with the system's reason, and leaves
+// nothing: no output, no staging file or directory, no lock.
+TEST_F(Hardening, AWriteTheSystemRefusesIsExitOneWithItsReasonForEveryWriter) {
+  const auto run_limited = [&](const std::vector<std::string>& args) {
+    struct rlimit old {};
+    ::getrlimit(RLIMIT_FSIZE, &old);
+    struct rlimit small = old;
+    small.rlim_cur = 2048;
+    void (*previous)(int) = ::signal(SIGXFSZ, SIG_IGN);
+    ::setrlimit(RLIMIT_FSIZE, &small);
+    const int code = Run(args);
+    ::setrlimit(RLIMIT_FSIZE, &old);
+    ::signal(SIGXFSZ, previous);
+    return code;
+  };
+  const fs::path out = dir_ / "out";
+  fs::create_directories(out);
+  Write("d.yaml", "joints: {columns: [q1, q2, q3, q4, q5, q6]}\n"
+                  "position: {columns: [meas_x, meas_y, meas_z]}\n");
+  const std::vector<std::vector<std::string>> commands = {
+      {"calibrate", "--train", kUr10Data, "--model", "dh", "--out", (out / "cal").string()},
+      {"predict", "--model", Bundle(), "--joints", kUr10Data, "--out", (out / "p.csv").string()},
+      {"import", "--dialect", (dir_ / "d.yaml").string(), "--in", kUr10Data, "--out",
+       (out / "i.csv").string()},
+      {"select-poses", "--generate", "200", "--count", "40", "--out", (out / "s.csv").string()},
+      {"fit", Write("c.yaml", SmallConfig(kUr10Data)), "--out", (out / "b").string()},
+  };
+  for (const std::vector<std::string>& args : commands) {
+    EXPECT_EQ(run_limited(args), 1) << args[0] << ": " << err_.str();
+    EXPECT_NE(err_.str().find("File too large"), std::string::npos) << args[0] << ": " << err_.str();
+    EXPECT_EQ(err_.str().find("internal error"), std::string::npos) << err_.str();
+    EXPECT_TRUE(Entries(out).empty()) << args[0] << " left " << *Entries(out).begin();
+  }
 }
 
 // Issue 17: results that looked valid but were not.

@@ -1,10 +1,13 @@
 #include "idcal/core/run_directory.h"
 
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <iterator>
 #include <stdexcept>
@@ -278,23 +281,68 @@ TEST_F(RunDirectoryTest, APathBeingWrittenIsClaimedAndStaleClaimsAreCleared) {
     }
   }
   EXPECT_TRUE(RootEntries().empty());
-  // What a run killed by SIGKILL leaves: its lock and its staging directory. A process id that
-  // cannot exist stands for the dead process (pid_max is at most 2^22).
-  const std::string dead = "99999999";
-  WriteText(root_ / "run.lock", dead);
-  fs::create_directories(root_ / ("run.tmp-" + dead + "-0") / "sub");
-  fs::create_directories(root_ / ("run.tmp-" + std::to_string(::getpid()) + "x"));  // not ours
+  // What a run killed by SIGKILL leaves: its lock and its staging directory. Issue 30: in a
+  // container the next run may get the dead run's process id, so the lock file names this very
+  // process (`sh -c 'echo $$ > X.lock; exec idcal run ...'` was refused as "already writing");
+  // without a flock on it, it is stale whatever pid it holds.
+  const std::string pid = std::to_string(::getpid());
+  WriteText(root_ / "run.lock", pid);
+  fs::create_directories(root_ / ("run.tmp-" + pid + "-7") / "sub");
+  fs::create_directories(root_ / ("run.tmp-99999999-0") / "sub");
+  fs::create_directories(root_ / ("run.tmp-" + pid + "x"));  // not a staging directory's name
   RunDirectory again = RunDirectory::Create(final_path.string(), false);
   again.Commit();
-  EXPECT_EQ(RootEntries(),
-            (std::vector<std::string>{"run", "run.tmp-" + std::to_string(::getpid()) + "x"}));
+  EXPECT_EQ(RootEntries(), (std::vector<std::string>{"run", "run.tmp-" + pid + "x"}));
 }
 
-TEST_F(RunDirectoryTest, WriteFailureThrowsRuntimeError) {
+TEST_F(RunDirectoryTest, WriteFailureThrowsAnIoErrorWithTheSystemsReason) {
   RunDirectory run = RunDirectory::Create((root_ / "run").string(), false);
   fs::create_directories(run.Path("blocked.txt"));  // a directory where the file should go
-  EXPECT_THROW(run.WriteFile("blocked.txt", "x"), std::runtime_error);
+  try {
+    run.WriteFile("blocked.txt", "x");
+    ADD_FAILURE() << "no IoError";
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("blocked.txt': Is a directory"), std::string::npos)
+        << e.what();
+  }
   EXPECT_FALSE(fs::exists(run.Path("blocked.txt.part")));
+}
+
+// A write the system refuses part-way (a file-size limit stands for a full disk: the write fails
+// after the first bytes): both writers throw IoError with the system's reason and leave nothing.
+TEST_F(RunDirectoryTest, AWriteTheSystemRefusesIsAnIoErrorAndLeavesNothing) {
+  const std::string big(1 << 20, 'x');
+  const auto with_size_limit = [](const std::function<void()>& write) {
+    struct rlimit old {};
+    ::getrlimit(RLIMIT_FSIZE, &old);
+    struct rlimit small = old;
+    small.rlim_cur = 4096;
+    void (*previous)(int) = ::signal(SIGXFSZ, SIG_IGN);
+    ::setrlimit(RLIMIT_FSIZE, &small);
+    std::string what;
+    try {
+      write();
+    } catch (const IoError& e) {
+      what = e.what();
+    }
+    ::setrlimit(RLIMIT_FSIZE, &old);
+    ::signal(SIGXFSZ, previous);
+    return what;
+  };
+  RunDirectory run = RunDirectory::Create((root_ / "run").string(), false);
+  EXPECT_NE(with_size_limit([&] { run.WriteFile("big.txt", big); }).find("File too large"),
+            std::string::npos);
+  EXPECT_FALSE(fs::exists(run.Path("big.txt")));
+  EXPECT_FALSE(fs::exists(run.Path("big.txt.part")));
+  const std::string out = (root_ / "out.csv").string();
+  EXPECT_NE(with_size_limit([&] { WriteOutputFile(out, big); })
+                .find("cannot write '" + out + "': File too large"),
+            std::string::npos);
+  for (const std::string& entry : RootEntries()) {
+    EXPECT_EQ(entry.rfind("out.csv", 0), std::string::npos) << entry;  // no staging file left
+  }
+  EXPECT_EQ(IoError("out/x", "write", ENOSPC).what(),
+            std::string("cannot write 'out/x': No space left on device"));
 }
 
 }  // namespace

@@ -28,6 +28,16 @@ class InputError : public std::runtime_error {
   std::string message_;
 };
 
+// Raised when the system fails to write (or read) what idcal was asked to: a full disk, a
+// read-only directory, a quota. Not the user's input: the command line exits with 1 and prints
+// what() whole, which names the path and the operating system's reason ("cannot write
+// 'out/metrics.json': No space left on device"). Nothing half-written is left behind.
+class IoError : public std::runtime_error {
+ public:
+  // `action` is what failed ("write", "create the directory"), `error_number` an errno value.
+  IoError(const std::string& path, const std::string& action, int error_number);
+};
+
 }  // namespace idcal
 
 #endif  // IDCAL_CORE_ERROR_H_

@@ -21,10 +21,12 @@ void WriteOutputFile(const std::string& path, const std::string& content);
 
 // Owns a staging directory "<final_path>.tmp-<pid>-<counter>". The final directory appears only at
 // Commit(), complete; if the object is destroyed without Commit() the staging directory is removed.
-// While it lives, "<final_path>.lock" (holding the process id) claims the final path: a second
-// process creating the same path is refused at once. A process killed by SIGKILL leaves its staging
-// directory and lock behind; the next Create() of the same path removes both once that process is
-// gone.
+// While it lives, an flock(2) on "<final_path>.lock" (which also holds the process id, for
+// people) claims the final path: a second process, or a second Create() in this one, is refused at
+// once. The kernel releases the lock when the process ends however it ends, so a lock file left by
+// a killed run never blocks (a reused process id cannot confuse it), and the next Create() of the
+// same path removes the killed run's staging directories. Failed writes (a full disk, a read-only
+// directory) throw IoError with the system's reason.
 class RunDirectory {
  public:
   // Checks final_path and creates the staging directory (and the missing parents of final_path,
@@ -44,8 +46,8 @@ class RunDirectory {
   // The path of name inside the staging directory. Throws std::logic_error once committed.
   std::string Path(const std::string& name) const;
   // Writes content to name inside the staging directory (via name + ".part" and a rename; creates
-  // subdirectories of name as needed). Throws std::runtime_error on I/O failure, std::logic_error
-  // once committed.
+  // subdirectories of name as needed). Throws IoError on I/O failure (nothing of name is left),
+  // std::logic_error once committed.
   void WriteFile(const std::string& name, const std::string& content);
   // Moves the staging directory to final_path, replacing whatever is there (an empty directory, or
   // anything when force was given): the old one is renamed to "<final_path>.old-<pid>" first and
@@ -78,6 +80,7 @@ class RunDirectory {
   std::string staging_path_;
   std::vector<std::string> created_parents_;  // outermost first
   std::string lock_path_;                     // "<final_path>.lock", ours until released
+  int lock_fd_ = -1;                          // its descriptor, holding the flock
   bool force_ = false;
   bool active_ = false;  // true while the staging directory is ours and not yet committed
 };
