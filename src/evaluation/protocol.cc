@@ -1,3 +1,4 @@
+#include "idcal/core/stopwatch.h"
 #include "idcal/evaluation/protocol.h"
 
 #include <chrono>
@@ -283,7 +284,7 @@ std::vector<GeometricFit> FitSplitGeometries(const PoseDataset& data,
 
 ProtocolResult RunProtocol(const PoseDataset& data, const std::vector<TrainTestSplit>& splits,
                            const PipelineConfig& config, const ProtocolOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
+  const Stopwatch stopwatch;
   config.Validate();
   if (options.geometries != nullptr && options.geometries->size() != splits.size()) {
     throw std::invalid_argument("RunProtocol: " + std::to_string(options.geometries->size()) +
@@ -352,7 +353,9 @@ ProtocolResult RunProtocol(const PoseDataset& data, const std::vector<TrainTestS
     progress.Tick();
   });
   progress.Finish();
-  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const StageTime elapsed = stopwatch.Elapsed();
+  result.seconds = elapsed.wall_seconds;
+  result.cpu_seconds = elapsed.cpu_seconds;
   return result;
 }
 

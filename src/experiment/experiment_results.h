@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "idcal/core/stopwatch.h"
 #include "idcal/calibration/calibrator.h"
 #include "idcal/calibration/joint_map.h"
 #include "idcal/core/error_stats.h"
@@ -58,6 +59,7 @@ struct ModelResult {
   // Wall time [s] of the geometric fits of every split (selection and map included) and of the
   // fit on every training row with its summaries (EvaluateModel).
   double split_fit_seconds = 0, full_fit_seconds = 0;
+  double split_fit_cpu_seconds = 0, full_fit_cpu_seconds = 0;  // process CPU time meanwhile
 };
 
 // How a run trains a learner: without ID-DE, with ID-DE, tuned on inner CV, or the leaky
@@ -110,6 +112,9 @@ struct ExperimentResults {
   std::vector<LearningCurvePoint> learning_curve;  // in train_sizes order (models, variants: the
                                                    // last point's)
   double seconds = 0;
+  // Wall and CPU time of the run's stages in order: "load and check", each study ("splits",
+  // "learning curve", "transfer", "ablation"), "tables and figures".
+  std::vector<std::pair<std::string, StageTime>> stages;
 
   bool MultipleModels() const { return models.size() > 1; }
   // "gbdt", or "mcpc gbdt" when several models are compared.

@@ -160,19 +160,31 @@ JsonValue StackingJson(const ProtocolResult& result) {
   return out;
 }
 
-// Where a run's time went: per model the geometric fits of the splits and the fit on every
-// training row, per learner entry and variant its protocol (fits and predictions on every
-// split, the geometry shared), wall time [s]; and the process's CPU time.
+// Where a run's time went: the stages in order; per model the geometric fits of the splits and
+// the fit on every training row, per learner entry and variant its protocol (fits and
+// predictions on every split, the geometry shared); wall and process CPU time [s] of each (CPU
+// counts every thread: cpu / wall is the parallelism reached).
 JsonValue TimingsJson(const ExperimentResults& results) {
   JsonValue out = JsonValue::Object();
   out.Set("wall_seconds", results.seconds);
-  out.Set("cpu_seconds", static_cast<double>(std::clock()) / CLOCKS_PER_SEC);
+  out.Set("cpu_seconds", ProcessCpuSeconds());
+  JsonValue stages = JsonValue::Array();
+  for (const auto& [name, time] : results.stages) {
+    JsonValue entry = JsonValue::Object();
+    entry.Set("stage", name);
+    entry.Set("wall_seconds", time.wall_seconds);
+    entry.Set("cpu_seconds", time.cpu_seconds);
+    stages.Push(entry);
+  }
+  out.Set("stages", stages);
   JsonValue geometry = JsonValue::Array();
   for (const ModelResult& m : results.models) {
     JsonValue entry = JsonValue::Object();
     entry.Set("model", m.model);
     entry.Set("split_fits_seconds", m.split_fit_seconds);
+    entry.Set("split_fits_cpu_seconds", m.split_fit_cpu_seconds);
     entry.Set("full_fit_seconds", m.full_fit_seconds);
+    entry.Set("full_fit_cpu_seconds", m.full_fit_cpu_seconds);
     geometry.Push(entry);
   }
   out.Set("geometry", geometry);
@@ -182,6 +194,7 @@ JsonValue TimingsJson(const ExperimentResults& results) {
     entry.Set("learner", results.Label(v));
     entry.Set("variant", VariantName(v.variant));
     entry.Set("seconds", v.result.seconds);
+    entry.Set("cpu_seconds", v.result.cpu_seconds);
     learners.Push(entry);
   }
   out.Set("learners", learners);

@@ -206,6 +206,7 @@ void CheckFiniteResults(const ExperimentResults& results) {
 
 RunReport RunExperiment(const RunOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
+  const Stopwatch whole;
   const std::string start = UtcTimestamp();
   // 1. Everything that can be wrong with the input, before anything is written.
   const ExperimentConfig config = LoadExperimentConfig(options.config_path, options.overrides);
@@ -217,6 +218,7 @@ RunReport RunExperiment(const RunOptions& options) {
   const std::string run_path =
       options.out_dir.empty() ? FreshRunDirectory(config.experiment) : options.out_dir;
   RunDirectory run = RunDirectory::Create(run_path, options.force);
+  const StageTime loaded = whole.Elapsed();
 
   try {
     run.WriteFile("config.resolved.yaml", ResolvedConfigYaml(config));
@@ -230,18 +232,25 @@ RunReport RunExperiment(const RunOptions& options) {
     context.protocol.progress = options.progress;
     context.protocol.seed = config.seed;
     context.progress = options.progress;
+    results.stages.push_back({"load and check", {loaded.wall_seconds, loaded.cpu_seconds}});
     // 2. The primary study (splits, a learning curve or a transfer), then the ablation grid.
-    for (const std::unique_ptr<internal::Study>& study : studies) study->Run(&context, &results);
+    for (const std::unique_ptr<internal::Study>& study : studies) {
+      const Stopwatch stage;
+      study->Run(&context, &results);
+      results.stages.push_back({internal::StudyKindName(study->kind()), stage.Elapsed()});
+    }
     results.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     // Never a non-finite result: the partial directory is moved aside as failed.
     CheckFiniteResults(results);
     // 4. Outputs; metrics.json and provenance last.
     RunReport report;
+    const Stopwatch writing;
     for (const std::unique_ptr<internal::Study>& study : studies) {
       const std::string summary = study->Write(results, &run);
       if (!summary.empty()) report.summary = summary;
     }
     if (results.config.outputs.figures) internal::WriteFigures(results, &run);
+    results.stages.push_back({"tables and figures", writing.Elapsed()});
     report.warnings.insert(report.warnings.end(), in.warnings.begin(), in.warnings.end());
     for (const ModelResult& m : results.models) {
       for (const std::string& w : m.warnings) report.warnings.push_back(m.model + ": " + w);
@@ -280,13 +289,16 @@ RunReport RunExperiment(const RunOptions& options) {
     {
       char buffer[160];
       for (const ModelResult& m : results.models) {
-        std::snprintf(buffer, sizeof(buffer), "geometry %s %.3g s (splits) + %.3g s (all rows)",
-                      m.model.c_str(), m.split_fit_seconds, m.full_fit_seconds);
+        std::snprintf(buffer, sizeof(buffer),
+                      "geometry %s %.3g s (splits, CPU %.3g s) + %.3g s (all rows, CPU %.3g s)",
+                      m.model.c_str(), m.split_fit_seconds, m.split_fit_cpu_seconds,
+                      m.full_fit_seconds, m.full_fit_cpu_seconds);
         report.timings += (report.timings.empty() ? "" : "; ") + std::string(buffer);
       }
       for (const VariantResult& v : results.variants) {
-        std::snprintf(buffer, sizeof(buffer), "%s %s %.3g s", results.Label(v).c_str(),
-                      internal::VariantName(v.variant).c_str(), v.result.seconds);
+        std::snprintf(buffer, sizeof(buffer), "%s %s %.3g s (CPU %.3g s)",
+                      results.Label(v).c_str(), internal::VariantName(v.variant).c_str(),
+                      v.result.seconds, v.result.cpu_seconds);
         report.timings += (report.timings.empty() ? "" : "; ") + std::string(buffer);
       }
     }

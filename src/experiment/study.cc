@@ -23,6 +23,20 @@ std::unique_ptr<Study> MakeStudy(StudyKind kind) {
   return nullptr;  // unreachable: every kind has a case
 }
 
+std::string StudyKindName(StudyKind kind) {
+  switch (kind) {
+    case StudyKind::kSplits:
+      return "splits";
+    case StudyKind::kLearningCurve:
+      return "learning curve";
+    case StudyKind::kTransfer:
+      return "transfer";
+    case StudyKind::kAblation:
+      return "ablation";
+  }
+  return "";  // unreachable
+}
+
 std::vector<std::unique_ptr<Study>> StudiesOf(const ExperimentConfig& config) {
   std::vector<std::unique_ptr<Study>> out;
   if (!config.transfer.target.empty()) {

@@ -56,6 +56,9 @@ struct StudyContext {
   std::vector<GeometricFit> first_geometries;
 };
 
+// "splits", "learning curve", "transfer", "ablation" (the stage names of timings).
+std::string StudyKindName(StudyKind kind);
+
 class Study {
  public:
   virtual ~Study() = default;

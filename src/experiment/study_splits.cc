@@ -224,17 +224,18 @@ void EvaluateSplits(const ExperimentConfig& config, const StudyInputs& inputs, b
                     std::vector<GeometricFit>* first_geometries) {
   for (size_t m = 0; m < config.models.size(); ++m) {
     const int model = static_cast<int>(m);
-    const auto started = std::chrono::steady_clock::now();
+    const Stopwatch started;
     const std::vector<GeometricFit> geometries = FitSplitGeometries(
         inputs.data, inputs.splits, SplitPipeline(config, model, -1), config.threads);
-    const double split_seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    const StageTime split_fits = started.Elapsed();
     if (config.residuals == ResidualSource::kCalibration) {
       out->models.push_back(EvaluateModel(config, model, inputs, geometries, full_fit));
-      out->models.back().split_fit_seconds = split_seconds;
-      out->models.back().full_fit_seconds =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count() -
-          split_seconds;
+      const StageTime total = started.Elapsed();
+      ModelResult& m = out->models.back();
+      m.split_fit_seconds = split_fits.wall_seconds;
+      m.split_fit_cpu_seconds = split_fits.cpu_seconds;
+      m.full_fit_seconds = total.wall_seconds - split_fits.wall_seconds;
+      m.full_fit_cpu_seconds = total.cpu_seconds - split_fits.cpu_seconds;
     }
     protocol.geometries = &geometries;
     EvaluateLearners(config, model, inputs, protocol, out);

@@ -98,7 +98,8 @@ struct ProtocolResult {
   bool leaky = false;
   std::string tuning_method = "none";
   std::vector<SplitOutcome> splits;
-  double seconds = 0;
+  double seconds = 0;      // wall time of the protocol [s]
+  double cpu_seconds = 0;  // process CPU time meanwhile [s] (every thread)
 
   std::vector<double> Values(const std::string& metric) const;  // per split, see MetricNames()
 };
