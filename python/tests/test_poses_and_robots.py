@@ -68,9 +68,9 @@ def test_frames_do_not_go_through_csv_text():
     with pytest.raises(idcal.InputError) as e:
         idcal.poses_from_frame(bad)
     assert e.value.field == "q3" and "object" in str(e.value)
-    # Extra column names with commas or newlines stay names, not columns.
-    again = idcal.poses_from_arrays(poses.q, poses.measured, extra={"t,x": np.ones(60)})
-    assert again.q.shape == (60, 6) and again.extra["t,x"].shape == (60,)
+    # Extra column names that no pose CSV can hold are refused, not split.
+    with pytest.raises(idcal.InputError, match="a comma in a column name"):
+        idcal.poses_from_arrays(poses.q, poses.measured, extra={"t,x": np.ones(60)})
     with pytest.raises(idcal.InputError, match="control character"):
         idcal.poses_from_arrays(poses.q, poses.measured, extra={"t\n1": np.ones(60)})
 

@@ -436,7 +436,15 @@ int RunExport(const std::vector<std::string>& args, std::ostream& out) {
     }
     switch (options.format) {
       case ExportFormat::kUrdf:
-        text = ExportUrdf(chain, robot.name.empty() ? std::string("robot") : robot.name);
+      {
+        std::vector<double> lower, upper;  // the robot's usable ranges, as idcal applies them
+        for (int j = 0; j < robot.NumJoints(); ++j) {
+          lower.push_back(robot.LowerLimit(j));
+          upper.push_back(robot.UpperLimit(j));
+        }
+        text = ExportUrdf(chain, robot.name.empty() ? std::string("robot") : robot.name, lower,
+                          upper);
+      }
         break;
       case ExportFormat::kUrYaml:
         text = ExportUrYaml(chain);

@@ -92,6 +92,9 @@ class GivenColumns final : public RecordSource {
   GivenColumns(const std::vector<PoseColumn>& columns, const std::string& source)
       : columns_(columns), source_(source) {
     for (const PoseColumn& c : columns_) {
+      if (c.name.find(',') != std::string::npos) {  // no pose CSV (to_csv) could hold it
+        throw InputError(source_, 1, c.name, "a comma in a column name");
+      }
       if (c.Size() != columns_.front().Size()) {
         throw InputError(source_, 0, c.name,
                          "column '" + c.name + "' has " + std::to_string(c.Size()) +

@@ -138,7 +138,8 @@ std::string Trim(const std::string& s) {
 
 }  // namespace
 
-std::string ExportUrdf(const JointChain& chain, const std::string& robot_name) {
+std::string ExportUrdf(const JointChain& chain, const std::string& robot_name,
+                       const std::vector<double>& lower, const std::vector<double>& upper) {
   const int n = chain.NumJoints();
   if (n < 1) throw std::invalid_argument("ExportUrdf: the chain has no joints");
   const auto link = [](int i) {
@@ -148,7 +149,7 @@ std::string ExportUrdf(const JointChain& chain, const std::string& robot_name) {
   out << "<?xml version=\"1.0\"?>\n"
       << "<!-- Calibrated kinematics exported by idcal. Lengths in metres, angles in radians;\n"
       << "     rpy = fixed-axis roll-pitch-yaw, R = Rz(yaw) * Ry(pitch) * Rx(roll).\n"
-      << "     Effort and velocity limits are placeholders. -->\n"
+      << "     Joint limits are the robot file's; effort and velocity limits are placeholders. -->\n"
       << "<robot name=\"" << XmlEscape(robot_name) << "\">\n";
   for (int i = 0; i <= n; ++i) out << "  <link name=\"" << link(i) << "\"/>\n";
   out << "  <link name=\"tool0\"/>\n";
@@ -163,7 +164,9 @@ std::string ExportUrdf(const JointChain& chain, const std::string& robot_name) {
         << "    <child link=\"" << link(i + 1) << "\"/>\n"
         << "    <origin xyz=\"" << Triple(xyz) << "\" rpy=\"" << Triple(rpy) << "\"/>\n"
         << "    <axis xyz=\"0 0 1\"/>\n"
-        << "    <limit lower=\"" << Num(-2.0 * M_PI) << "\" upper=\"" << Num(2.0 * M_PI)
+        << "    <limit lower=\""
+        << Num(i < static_cast<int>(lower.size()) ? lower[i] : -2.0 * M_PI) << "\" upper=\""
+        << Num(i < static_cast<int>(upper.size()) ? upper[i] : 2.0 * M_PI)
         << "\" effort=\"1000\" velocity=\"3.14\"/>\n"
         << "  </joint>\n";
   }

@@ -110,6 +110,12 @@ TEST_F(ModelCommands, ExportFormats) {
   EXPECT_NE(urdf.find("<robot name=\"ur10\">"), std::string::npos) << urdf.substr(0, 400);
   EXPECT_NE(urdf.find("<joint name=\"shoulder_pan_joint\""), std::string::npos) << urdf;
   EXPECT_EQ(urdf.find("joint_1"), std::string::npos);
+  // The robot's joint limits, not +-2 pi placeholders: the UR10's elbow turns +-pi (a planner
+  // reading the export must not send it further).
+  const size_t elbow = urdf.find("<joint name=\"elbow_joint\"");
+  ASSERT_NE(elbow, std::string::npos);
+  EXPECT_NE(urdf.find("<limit lower=\"-3.14159265358979", elbow), std::string::npos)
+      << urdf.substr(elbow, 400);
   EXPECT_NE(Run({"export", "--model", model_, "--format", "kuka"}), 0);
   EXPECT_EQ(Run({"export", "--model", (dir_ / "missing").string(), "--format", "urdf"}), 2);
 }

@@ -16,9 +16,12 @@
 namespace idcal {
 
 // A URDF robot: links base_link, link_1 .. link_n, tool0; revolute joints joint_1 .. joint_n whose
-// <origin> is parent_T_joint[i], axis "0 0 1" and limits +-2pi; a fixed joint tool0_joint from
-// link_n to tool0 at the tool point (identity rotation).
-std::string ExportUrdf(const JointChain& chain, const std::string& robot_name);
+// <origin> is parent_T_joint[i], axis "0 0 1" and limits lower[i], upper[i] [rad] (the robot's;
+// +-2pi where none are given); a fixed joint tool0_joint from link_n to tool0 at the tool point
+// (identity rotation).
+std::string ExportUrdf(const JointChain& chain, const std::string& robot_name,
+                       const std::vector<double>& lower = {},
+                       const std::vector<double>& upper = {});
 
 // The calibration file of the Universal Robots ROS driver:
 //   kinematics:
