@@ -4,7 +4,8 @@
 #   bash scripts/install_deps.sh           the build, the tests and the figures
 #   bash scripts/install_deps.sh --fuzz    also clang and libFuzzer (scripts/fuzz.sh)
 #   bash scripts/install_deps.sh --python-tests   also scikit-learn and pandas (the Python tests'
-#                                          interoperability checks; skipped without them)
+#                                          interoperability checks; skipped without them) and
+#                                          chromium (the reports' browser test; skipped without it)
 set -euo pipefail
 
 PACKAGES=(
@@ -17,7 +18,7 @@ PACKAGES=(
 for arg in "$@"; do
   case $arg in
     --fuzz) PACKAGES+=(clang libclang-rt-14-dev) ;;
-    --python-tests) PACKAGES+=(python3-sklearn python3-pandas) ;;
+    --python-tests) PACKAGES+=(python3-sklearn python3-pandas chromium) ;;
     *) echo "install_deps: unknown argument '$arg' (use --fuzz, --python-tests or nothing)" >&2
        exit 2 ;;
   esac

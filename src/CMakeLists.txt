@@ -189,6 +189,14 @@ add_library(idcal_experiment
   experiment/data_loading.cc
   experiment/robot_loader.cc
   experiment/model_bundle.cc
+  report/html_sources.cc
+  report/html_format.cc
+  report/html_svg.cc
+  report/html_summary.cc
+  report/html_pose_sections.cc
+  report/html_calibration_sections.cc
+  report/html_run_sections.cc
+  report/html_report.cc
 )
 add_library(idcal::experiment ALIAS idcal_experiment)
 target_link_libraries(idcal_experiment
@@ -207,6 +215,7 @@ add_library(idcal_cli
   cli/robot_command.cc
   cli/import_command.cc
   cli/select_poses_command.cc
+  cli/report_command.cc
 )
 add_library(idcal::cli ALIAS idcal_cli)
 target_link_libraries(idcal_cli PUBLIC idcal::calibration idcal::experiment PRIVATE idcal_warnings)

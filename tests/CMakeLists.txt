@@ -75,6 +75,7 @@ idcal_test(tuning/search_space_test LIBS idcal::tuning)
 idcal_test(tuning/tuners_test LIBS idcal::tuning)
 idcal_test(report/table_test LIBS idcal::report)
 idcal_test(report/figure_test LIBS idcal::report)
+idcal_test(report/html_report_test LIBS idcal::cli)
 idcal_test(experiment/config_loader_test LIBS idcal::experiment)
 idcal_test(experiment/data_loading_test LIBS idcal::experiment)
 idcal_test(experiment/runner_test LIBS idcal::cli)
@@ -101,3 +102,15 @@ idcal_test(cli/robot_frame_cli_test LIBS idcal::cli)
 add_dependencies(cli_test idcal)
 idcal_test(cli/import_command_test LIBS idcal::cli)
 add_dependencies(import_command_test idcal)
+
+# The HTML reports in a real browser (headless chromium): the numbers in the DOM, nothing fetched,
+# no console error, a screenshot and a PDF per report in build/test_artifacts/report/. Skipped
+# (exit 77) when no chromium is installed (scripts/install_deps.sh --python-tests installs it).
+find_package(Python3 COMPONENTS Interpreter QUIET)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME browser_report_test
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/check_reports.py
+                   --idcal $<TARGET_FILE:idcal> --source ${PROJECT_SOURCE_DIR}
+                   --artifacts ${PROJECT_BINARY_DIR}/test_artifacts/report)
+  set_tests_properties(browser_report_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+endif()

@@ -217,6 +217,10 @@ class Calibration:
     def residuals_csv(self, test=None):
         return self._result.residuals_csv(None if test is None else _as_poses(test))
 
+    def _repr_html_(self):
+        """The summary of ``idcal report`` (same C++ renderer), for Jupyter."""
+        return _idcal._calibration_summary_html(self._result._metrics_json(None), self.to_yaml())
+
     def __repr__(self):
         r = self._result
         return (f"<idcal.Calibration {r.model_name} on {r.num_poses} poses: "
@@ -299,6 +303,10 @@ class ExperimentResult(dict):
         self.seconds = report["seconds"]
         self.summary = report["summary"]
         self.warnings = list(report["warnings"])
+
+    def _repr_html_(self):
+        """The summary of ``idcal report`` on the run directory (same C++ renderer), for Jupyter."""
+        return _idcal._report_summary_html(self.run_dir)
 
 
 class _ConfigFile:

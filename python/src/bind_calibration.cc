@@ -11,6 +11,7 @@
 #include "idcal/core/error.h"
 #include "idcal/experiment/config_loader.h"
 #include "idcal/pipeline/fitted_pipeline.h"
+#include "idcal/report/html_report.h"
 
 namespace idcal {
 namespace python {
@@ -143,6 +144,14 @@ void BindCalibration(py::module_& m) {
     py::gil_scoped_release release;
     return Calibrate(poses, list, robot);
   }, py::arg("poses"), py::arg("overrides"), py::arg("robot") = nullptr);
+
+  // The HTML report's summary fragment (`idcal report`'s renderer), for _repr_html_.
+  m.def("_calibration_summary_html", [](const std::string& metrics_json, const std::string& calibration_yaml) {
+    return RenderHtmlSummary(CalibrationReportSources(metrics_json, calibration_yaml, "idcal.calibrate()"));
+  }, py::arg("metrics_json"), py::arg("calibration_yaml"));
+  m.def("_report_summary_html", [](const std::string& directory) {
+    return RenderHtmlSummary(ReadReportSources(directory));
+  }, py::arg("directory"));
 }
 
 }  // namespace python
