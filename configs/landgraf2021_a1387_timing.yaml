@@ -1,6 +1,6 @@
 # Where the time of a large learner comparison goes (issue 33): Landgraf Series A, one seeded
 # 1,387/1,386 split, MCPC with compliance chosen by inner CV and the joint error map (as in
-# landgraf2021_best), ID-DE on the training part (every 2 m g candidate: 16,644 virtual rows),
+# landgraf2021_best), ID-DE on the training part (every 2 m g candidate: 2,774 virtual rows),
 # the paper's seven learners without ID-DE, with it and leaky (3 variants). metrics.json
 # `timings` gives wall and CPU time per stage, per model and per learner variant.
 #   idcal run configs/landgraf2021_a1387_timing.yaml

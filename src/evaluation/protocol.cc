@@ -282,6 +282,23 @@ std::vector<GeometricFit> FitSplitGeometries(const PoseDataset& data,
   return out;
 }
 
+std::vector<int> LeakyRows(const TrainTestSplit& split) {
+  std::vector<int> rows = split.train;
+  rows.insert(rows.end(), split.test.begin(), split.test.end());
+  std::sort(rows.begin(), rows.end());
+  return rows;
+}
+
+std::vector<GeometricFit> FitLeakyGeometries(const PoseDataset& data,
+                                             const std::vector<TrainTestSplit>& splits,
+                                             const PipelineConfig& config, int num_threads) {
+  std::vector<GeometricFit> out(splits.size());
+  ParallelFor(static_cast<int>(splits.size()), num_threads, [&](int s) {
+    out[s] = GeometricFit::Fit(config.Geometry(), data.Subset(LeakyRows(splits[s])));
+  });
+  return out;
+}
+
 ProtocolResult RunProtocol(const PoseDataset& data, const std::vector<TrainTestSplit>& splits,
                            const PipelineConfig& config, const ProtocolOptions& options) {
   const Stopwatch stopwatch;
@@ -299,17 +316,10 @@ ProtocolResult RunProtocol(const PoseDataset& data, const std::vector<TrainTestS
   result.tuning_method = EnumToName(TuningMethodNames(), options.tuning.method);
   result.splits.resize(splits.size());
 
-  // Leaky ablation: geometry and ID-DE on every row, before any split.
-  std::unique_ptr<GeometricFit> leaky_geometry;
-  EnhancedSet leaky_set;
-  if (options.leaky) {
-    leaky_geometry = std::make_unique<GeometricFit>(GeometricFit::Fit(config.Geometry(), data));
-    if (config.diffusion.enabled) {
-      DiffusionOptions diffusion = config.diffusion.options;
-      diffusion.seed = config.seed;
-      leaky_set = EnhanceTrainingSet(LearnerStage::Features(config, data),
-                                     leaky_geometry->Residuals(data), diffusion);
-    }
+  if (options.leaky_geometries != nullptr && options.leaky_geometries->size() != splits.size()) {
+    throw std::invalid_argument("RunProtocol: leaky geometries for " +
+                                std::to_string(options.leaky_geometries->size()) + " of " +
+                                std::to_string(splits.size()) + " splits");
   }
 
   Progress progress(std::string(options.leaky ? "leaky " : "") + "splits (" + config.learner.name + ")",
@@ -331,9 +341,24 @@ ProtocolResult RunProtocol(const PoseDataset& data, const std::vector<TrainTestS
       out.tuned = tuned.summary.best_params;
       out.tuning = tuned.summary;
     }
+    // Leaky ablation: geometry and ID-DE on the split's training and test rows together.
+    GeometricFit leaky_geometry;
+    EnhancedSet leaky_set;
+    if (options.leaky) {
+      const PoseDataset both = data.Subset(LeakyRows(split));
+      leaky_geometry = options.leaky_geometries != nullptr
+                           ? (*options.leaky_geometries)[s]
+                           : GeometricFit::Fit(config.Geometry(), both);
+      if (config.diffusion.enabled) {
+        DiffusionOptions diffusion = config.diffusion.options;
+        diffusion.seed = config.seed;
+        leaky_set = EnhanceTrainingSet(LearnerStage::Features(config, both),
+                                       leaky_geometry.Residuals(both), diffusion);
+      }
+    }
     const FittedPipeline fitted =
         options.leaky ? FittedPipeline::FitWithGeometry(
-                            config, train, *leaky_geometry,
+                            config, train, leaky_geometry,
                             config.diffusion.enabled ? &leaky_set : nullptr)
         : options.geometries != nullptr
             ? FittedPipeline::FitWithGeometry(split_config, train, (*options.geometries)[s])

@@ -163,6 +163,9 @@ ModelResult EvaluateModel(const ExperimentConfig& config, int m, const StudyInpu
 // ablation when asked.
 void EvaluateLearners(const ExperimentConfig& config, int m, const StudyInputs& in,
                       const ProtocolOptions& protocol, ExperimentResults* results) {
+  // The leaky ablation's geometries (each split's training and test rows) are the same for every
+  // learner of the model: fitted once (they were fitted again for each learner).
+  std::vector<GeometricFit> leaky_geometries;
   for (size_t l = 0; l < config.learners.size(); ++l) {
     const PipelineConfig p = SplitPipeline(config, m, static_cast<int>(l));
     const std::string& model = config.models[m];
@@ -185,6 +188,10 @@ void EvaluateLearners(const ExperimentConfig& config, int m, const StudyInputs& 
       ProtocolOptions leaky = protocol;
       leaky.leaky = true;
       leaky.geometries = nullptr;
+      if (leaky_geometries.empty()) {
+        leaky_geometries = FitLeakyGeometries(in.data, in.splits, p, config.threads);
+      }
+      leaky.leaky_geometries = &leaky_geometries;
       results->variants.push_back(
           {model, p.learner.Label(), Variant::kLeaky, true, RunProtocol(in.data, in.splits, p, leaky)});
     }

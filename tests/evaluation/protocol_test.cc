@@ -132,6 +132,36 @@ TEST(Protocol, TestMeasurementsNeverReachTheFit) {
   EXPECT_NE(leaky_clean.splits[0].prediction.residual, leaky_dirty.splits[0].prediction.residual);
 }
 
+// Issue 33: the leaky ablation diffuses the split's training and test rows, not every row of a
+// larger pool (a 1,387/1,386 split of Series A's 11,911 poses made its trees learn on 9,138 poses
+// in neither part: more data, not the leak, and 10 times the cost). Precomputed leaky geometries
+// give the same results.
+TEST(Protocol, TheLeakyAblationUsesTheSplitsRowsOnly) {
+  const PoseDataset data = Ur10Data();
+  TrainTestSplit split;
+  for (int i = 0; i < 20; ++i) split.train.push_back(2 * i);
+  for (int i = 0; i < 10; ++i) split.test.push_back(2 * i + 1);
+  const std::vector<TrainTestSplit> splits = {split};
+  PipelineConfig config = FastConfig();
+  config.diffusion.enabled = true;
+  config.diffusion.options.samples = -1;
+  config.diffusion.options.mu = {0.99};
+  ProtocolOptions options;
+  options.num_threads = 1;
+  options.leaky = true;
+  const ProtocolResult leaky = RunProtocol(data, splits, config, options);
+  EXPECT_EQ(leaky.splits[0].training_rows, 20 + 2 * 30);  // the 20 real rows, 2 g of each of 30
+  // Changing a pose outside both parts changes nothing.
+  PoseDataset other = data;
+  other.measured.row(59).array() += 50.0;
+  const ProtocolResult same = RunProtocol(other, splits, config, options);
+  EXPECT_EQ(leaky.splits[0].prediction.compensated, same.splits[0].prediction.compensated);
+  const std::vector<GeometricFit> geometries = FitLeakyGeometries(data, splits, config, 1);
+  options.leaky_geometries = &geometries;
+  EXPECT_EQ(RunProtocol(data, splits, config, options).splits[0].prediction.compensated,
+            leaky.splits[0].prediction.compensated);
+}
+
 TEST(Protocol, ResultsDoNotDependOnTheThreadCount) {
   const PoseDataset data = Ur10Data();
   const std::vector<TrainTestSplit> splits = RandomSplits(data.NumPoses(), 42, 4, 2);

@@ -74,6 +74,10 @@ struct ProtocolOptions {
   // Geometric stages already fitted on each split's training rows (FitSplitGeometries), reused
   // instead of calibrating again; must match `splits` and the configuration's geometry keys.
   const std::vector<GeometricFit>* geometries = nullptr;
+  // Leaky ablation: the geometric stages already fitted on each split's training and test rows
+  // (FitLeakyGeometries, the same for every learner of a model), reused instead of fitting them
+  // again for each learner; null = fitted here.
+  const std::vector<GeometricFit>* leaky_geometries = nullptr;
   TuningOptions tuning;
   int num_threads = 0;             // splits evaluated concurrently (0 = all cores)
   std::ostream* progress = nullptr;
@@ -107,6 +111,16 @@ struct ProtocolResult {
 // "compensated_mean_mm", "compensated_max_mm", "compensated_rms_mm", "geometric_mean_mm",
 // "geometric_max_mm", "nominal_mean_mm", "nominal_max_mm", "residual_mae", "residual_mse", "residual_r2".
 std::vector<std::string> MetricNames();
+
+// The leaky ablation's rows of a split: its training and test rows together, in data order (ID-DE
+// and the geometry made on them before they are split: near-copies of the test poses reach the
+// training set). Rows in neither part (a pool larger than train + test) stay out, so that the
+// ablation shows the leak, not the gain of more data.
+std::vector<int> LeakyRows(const TrainTestSplit& split);
+// Stage 1 of every split fitted on its leaky rows, in parallel.
+std::vector<GeometricFit> FitLeakyGeometries(const PoseDataset& data,
+                                             const std::vector<TrainTestSplit>& splits,
+                                             const PipelineConfig& config, int num_threads);
 
 // Stage 1 of every split, fitted on its training rows, in parallel.
 std::vector<GeometricFit> FitSplitGeometries(const PoseDataset& data,
