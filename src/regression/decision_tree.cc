@@ -371,6 +371,11 @@ void TreeBuilder::PartitionPresorted(int pos, int feature, double threshold) {
         presort_scratch_[right++] = row;
       }
     }
+    if (left != pos) {  // the threshold must send exactly the split's rows left
+      throw std::logic_error("TreeBuilder: the split threshold sends " +
+                             std::to_string(left - start_) + " rows left, the split " +
+                             std::to_string(pos - start_));
+    }
     std::copy(presort_scratch_.data(), presort_scratch_.data() + right, order + pos);
   }
 }
@@ -451,7 +456,10 @@ TreeBuilder::Split TreeBuilder::NodeSplit(int* n_constant_features, bool partiti
         best_proxy = proxy;
         const double lo = xf[p - 1], hi = xf[p];
         double threshold = lo / 2.0 + hi / 2.0;
-        if (threshold == hi || std::isinf(threshold)) threshold = lo;
+        // Not finite: a split next to an infinite value (float32 has no larger number), and a
+        // NaN between -inf and +inf, which no row satisfies (its partition then overran the
+        // presorted columns: the heap corruption of values beyond float32).
+        if (threshold == hi || !std::isfinite(threshold)) threshold = lo;
         best.pos = p;
         best.feature = feature;
         best.threshold = threshold;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -68,6 +69,28 @@ TEST(RegressionTreeTest, StepFunctionSplitsAtMidpoint) {
   EXPECT_EQ(f.tree.Depth(), 1);
   EXPECT_EQ(f.tree.NumLeaves(), 2);
   for (int i = 0; i < 6; ++i) EXPECT_EQ(f.tree.Predict(X, i), y[i]);
+}
+
+// Issue 30, item 10: a split between -inf and +inf (values beyond float32, as 1e39 becomes) had a
+// NaN threshold that sent no row left; the presorted partition then wrote past its column (heap
+// corruption under ASan: heap-buffer-overflow in PartitionPresorted). The threshold is now the
+// lower value, so the rows split as the candidate said, sorted or presorted.
+TEST(RegressionTreeTest, SplitsBesideInfiniteValuesSendTheirRowsLeft) {
+  const float inf = std::numeric_limits<float>::infinity();
+  Eigen::MatrixXf X(8, 2);
+  X << -inf, 0.1f, inf, 0.2f, -inf, 0.3f, inf, 0.4f, -inf, 0.5f, inf, 0.6f, 1.0f, 0.7f, -inf, 0.8f;
+  const std::vector<double> y = {0, 5, 0, 5, 0, 5, 2, 0}, w(8, 1.0);
+  for (const bool presort : {true, false}) {
+    TreeOptions options;
+    options.presort = presort;
+    const Fitted f = Fit(X, y, w, options, 0);
+    for (const TreeNode& node : f.tree.nodes()) {
+      if (!node.IsLeaf()) {
+        EXPECT_FALSE(std::isnan(node.threshold));
+      }
+    }
+    for (int i = 0; i < 8; ++i) EXPECT_EQ(f.tree.Predict(X, i), y[i]) << "row " << i;
+  }
 }
 
 TEST(RegressionTreeTest, ValuesWithin1e7AreOneValue) {
