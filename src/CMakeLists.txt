@@ -69,6 +69,7 @@ add_library(idcal_calibration
   calibration/measurements.cc
   calibration/registration.cc
   calibration/pose_selection.cc
+  calibration/campaign_selection.cc
   calibration/identifiability.cc
   calibration/calibrator.cc
   calibration/calibration_yaml.cc
@@ -215,6 +216,7 @@ add_library(idcal_cli
   cli/robot_command.cc
   cli/import_command.cc
   cli/select_poses_command.cc
+  cli/next_poses_command.cc
   cli/report_command.cc
 )
 add_library(idcal::cli ALIAS idcal_cli)

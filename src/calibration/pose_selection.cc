@@ -11,6 +11,7 @@
 
 #include "idcal/core/error.h"
 #include "idcal/core/random.h"
+#include "pose_rows.h"
 
 namespace idcal {
 
@@ -67,11 +68,8 @@ Eigen::MatrixXd GeneratePoses(const RobotGeometry& robot, const PoseGenerationOp
   return q;
 }
 
-namespace {
+namespace internal {
 
-constexpr double kNegInf = -std::numeric_limits<double>::infinity();
-
-// Scaled free Jacobian rows of each pose (3 per pose).
 Eigen::MatrixXd ScaledRows(const KinematicModel& model, const Eigen::VectorXd& params,
                            const Eigen::MatrixXd& q, const std::vector<int>& free,
                            const Eigen::VectorXd& scale) {
@@ -83,6 +81,26 @@ Eigen::MatrixXd ScaledRows(const KinematicModel& model, const Eigen::VectorXd& p
   }
   return A;
 }
+
+void PoolScaling(const KinematicModel& model, const Eigen::VectorXd& params, const Eigen::MatrixXd& q,
+                 const IdentifiabilityOptions& options, std::vector<int>* free, Eigen::VectorXd* scale) {
+  const IdentifiabilityReport report = AnalyzeIdentifiability(model, params, q, options);
+  *free = report.free;
+  scale->resize(static_cast<Eigen::Index>(free->size()));
+  for (size_t c = 0; c < free->size(); ++c) {
+    const double norm = std::sqrt(report.gram_diagonal((*free)[c]));
+    (*scale)(static_cast<Eigen::Index>(c)) = norm > 0 ? 1.0 / norm : 0.0;
+  }
+}
+
+}  // namespace internal
+
+namespace {
+
+using internal::PoolScaling;
+using internal::ScaledRows;
+
+constexpr double kNegInf = -std::numeric_limits<double>::infinity();
 
 // The criterion of an information matrix of `m` poses (d: log det(M + eps I)).
 double InformationCriterion(PoseCriterion criterion, const Eigen::MatrixXd& M, int m, double eps) {
@@ -338,18 +356,6 @@ void CheckJoints(const KinematicModel& model, const Eigen::MatrixXd& q, const ch
                      " joints, model '" + model.Name() + "' has " + std::to_string(model.NumJoints()));
   }
   if (!q.allFinite()) throw InputError(std::string("select poses: the ") + what + " are not finite");
-}
-
-// The free parameters of the pool and the unit-norm column scale.
-void PoolScaling(const KinematicModel& model, const Eigen::VectorXd& params, const Eigen::MatrixXd& q,
-                 const IdentifiabilityOptions& options, std::vector<int>* free, Eigen::VectorXd* scale) {
-  const IdentifiabilityReport report = AnalyzeIdentifiability(model, params, q, options);
-  *free = report.free;
-  scale->resize(static_cast<Eigen::Index>(free->size()));
-  for (size_t c = 0; c < free->size(); ++c) {
-    const double norm = std::sqrt(report.gram_diagonal((*free)[c]));
-    (*scale)(static_cast<Eigen::Index>(c)) = norm > 0 ? 1.0 / norm : 0.0;
-  }
 }
 
 Eigen::VectorXd JointScale(const Eigen::MatrixXd& q) {

@@ -31,6 +31,7 @@ const char kUsage[] =
     "  import      convert a pose table in another layout (a data dialect) to idcal's pose CSV\n"
     "  robot       list the robot presets, or print a robot description (preset, YAML, URDF)\n"
     "  select-poses  which poses to measure: observability-optimal choice from candidates\n"
+    "  next-poses  which poses to measure next, given the measured ones (pipeline variance)\n"
     "  report      a self-contained HTML report of a calibrate, run, fit or evaluate directory\n"
     "\n"
     "Run 'idcal <command> --help' for the flags of a command; 'idcal --version' for the version.\n"
@@ -74,6 +75,7 @@ int Main(const std::vector<std::string>& args, std::ostream& out, std::ostream& 
     if (command == "robot") return RunRobot(rest, out);
     if (command == "select-poses") return RunSelectPoses(rest, out);
     if (command == "report") return RunHtmlReport(rest, out);
+    if (command == "next-poses") return RunNextPoses(rest, out);
     err << "idcal: unknown command '" << command << "'\n\n" << kUsage;
     return kExitBadInput;
   } catch (const InputError& e) {

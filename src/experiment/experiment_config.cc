@@ -84,15 +84,32 @@ void LearningCurveOptions::DeclareFields(FieldVisitor* v) {
            &train_sizes);
   std::vector<std::string> rules = {"random"};
   for (const std::string& name : NamesOf(PoseCriterionNames())) rules.push_back(name);
+  rules.push_back("pipeline");
   v->Visit(Field("selection", "how each size's training poses are chosen from the pool: random, "
-                              "or by a pose-selection criterion on their joint angles (one curve "
-                              "per rule)")
+                              "or by a pose-selection criterion on their joint angles, or pipeline "
+                              "(the integrated position variance of geometry and residual over the "
+                              "pool; campaign_selection.h) (one curve per rule)")
                .Choices(rules)
                .MinItems(1),
            &selection);
   v->Visit(Field("resample_test", "each repeat draws its own test set of split.test_size poses "
                                   "(false: one test set for every repeat)"),
            &resample_test);
+  v->Visit(Field("campaign", "a measurement campaign: per repeat the first size's poses at random, "
+                             "then each later size adds its difference by the rule with the "
+                             "geometry fitted on the poses measured so far (false: each size "
+                             "chosen afresh from the nominal model)"),
+           &campaign);
+  v->Visit(Field("noise_mm", "pipeline rule: instrument noise per coordinate [mm]").Above(0),
+           &noise_mm);
+  v->Visit(Field("residual_std_mm", "pipeline rule: std-dev of the residual the geometry leaves "
+                                    "before anything is measured [mm] (in a campaign later "
+                                    "rounds take it from the fit; 0 = geometry only)")
+               .Min(0),
+           &residual_std_mm);
+  v->Visit(Field("length_scale", "pipeline rule: the residual's length scale in joint ranges")
+               .Above(0),
+           &length_scale);
 }
 
 void TransferConfig::DeclareFields(FieldVisitor* v) {

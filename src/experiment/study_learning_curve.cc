@@ -7,8 +7,11 @@
 #include <utility>
 #include <vector>
 
+#include "idcal/calibration/campaign_selection.h"
+#include "idcal/calibration/geometric_fit.h"
 #include "idcal/calibration/pose_selection.h"
 #include "idcal/core/error.h"
+#include "idcal/core/random.h"
 #include "idcal/data/split.h"
 #include "study.h"
 
@@ -16,33 +19,113 @@ namespace idcal {
 namespace internal {
 namespace {
 
+// The rows of data not in `test` (the pool), in order.
+std::vector<int> PoolOf(int num_poses, const std::vector<int>& test) {
+  std::vector<int> pool;
+  for (int i = 0, t = 0; i < num_poses; ++i) {
+    if (t < static_cast<int>(test.size()) && test[t] == i) {
+      ++t;
+    } else {
+      pool.push_back(i);
+    }
+  }
+  return pool;
+}
+
+// `count` of the rows `remaining` chosen by `rule` (not random) for the model at `params`, the
+// rows `measured` already measured and `pool` the workspace; `residual_std` the pipeline rule's
+// residual std-dev. Returns rows of data.
+std::vector<int> ChooseRows(const ExperimentConfig& config, const PoseDataset& data,
+                            const std::string& rule, const KinematicModel& model,
+                            const Eigen::VectorXd& params, const std::vector<int>& remaining,
+                            const std::vector<int>& measured, const std::vector<int>& pool,
+                            int count, double residual_std) {
+  const Eigen::MatrixXd candidates = data.q(remaining, Eigen::all);
+  const Eigen::MatrixXd kept = measured.empty() ? Eigen::MatrixXd(0, data.NumJoints())
+                                                : Eigen::MatrixXd(data.q(measured, Eigen::all));
+  std::vector<int> chosen;
+  if (rule == "pipeline") {
+    PipelineSelectionOptions options;
+    options.count = count;
+    options.noise_mm = config.learning_curve.noise_mm;
+    options.residual_std_mm = residual_std;
+    options.length_scale = config.learning_curve.length_scale;
+    chosen = SelectPosesForPipeline(model, params, candidates, kept, data.q(pool, Eigen::all),
+                                    options)
+                 .chosen;
+  } else {
+    PoseSelectionOptions options;
+    NameToEnum(PoseCriterionNames(), rule, &options.criterion);
+    options.count = count;
+    chosen = SelectPoses(model, params, candidates, kept, options).chosen;
+  }
+  std::vector<int> rows;
+  for (int c : chosen) rows.push_back(remaining[c]);
+  return rows;
+}
+
+// A campaign (learning_curve.campaign) from one split: its training rows (train_sizes[0], drawn
+// at random) are measured first; each later size adds its difference from the rows not yet
+// measured, by `rule` with the geometry fitted on the rows measured so far (random: drawn with
+// `seed`). The training rows of every size, sorted.
+std::vector<std::vector<int>> CampaignTrainingSets(const ExperimentConfig& config,
+                                                   const PoseDataset& data, const std::string& rule,
+                                                   const TrainTestSplit& first, uint64_t seed) {
+  const std::vector<int>& sizes = config.learning_curve.train_sizes;
+  const std::vector<int> pool = PoolOf(data.NumPoses(), first.test);
+  std::vector<int> measured = first.train;
+  std::vector<std::vector<int>> sets = {measured};
+  std::sort(sets.back().begin(), sets.back().end());
+  Rng rng(seed);
+  const PipelineConfig pipeline = SplitPipeline(config, 0, -1);
+  for (size_t k = 1; k < sizes.size(); ++k) {
+    const int add = sizes[k] - sizes[k - 1];
+    std::vector<int> remaining;
+    std::set_difference(pool.begin(), pool.end(), sets.back().begin(), sets.back().end(),
+                        std::back_inserter(remaining));
+    std::vector<int> rows;
+    if (rule == "random") {
+      const std::vector<int> order = rng.Permutation(static_cast<int>(remaining.size()));
+      for (int i = 0; i < add; ++i) rows.push_back(remaining[order[i]]);
+    } else {
+      const PoseDataset so_far = data.Subset(measured);
+      const GeometricFit fit = GeometricFit::Fit(pipeline.Geometry(), so_far);
+      GeometryOptions nominal = pipeline.calibration;
+      if (nominal.IsNominal()) nominal.model = "dh";
+      const std::unique_ptr<KinematicModel> fallback =
+          fit.model() == nullptr ? nominal.CreateModel() : nullptr;
+      const KinematicModel& model = fit.model() != nullptr ? *fit.model() : *fallback;
+      const Eigen::VectorXd params =
+          fit.model() != nullptr ? fit.parameters() : model.NominalParameters();
+      // What the fit leaves per coordinate, beyond the instrument noise.
+      const double rms2 = fit.Residuals(so_far).squaredNorm() / (3.0 * so_far.NumPoses());
+      const double noise2 = config.learning_curve.noise_mm * config.learning_curve.noise_mm;
+      rows = ChooseRows(config, data, rule, model, params, remaining, measured, pool, add,
+                        std::sqrt(std::max(0.0, rms2 - noise2)));
+    }
+    measured.insert(measured.end(), rows.begin(), rows.end());
+    sets.push_back(measured);
+    std::sort(sets.back().begin(), sets.back().end());
+  }
+  return sets;
+}
+
 // A learning curve's rule other than random: each split's training poses become the
 // split.train_size poses the criterion picks from its pool (every pose not tested on), by their
 // joint angles alone, for the first model at its nominal parameters.
 void ChooseTrainingPoses(const ExperimentConfig& config, const PoseDataset& data,
                          const std::string& rule, std::vector<TrainTestSplit>* splits) {
-  PoseSelectionOptions options;
-  NameToEnum(PoseCriterionNames(), rule, &options.criterion);
   GeometryOptions geometry = config.Pipeline(0, -1).calibration;
   if (geometry.IsNominal()) geometry.model = "dh";
   const std::unique_ptr<KinematicModel> model = geometry.CreateModel();
   std::map<std::vector<int>, std::vector<int>> chosen_for_pool;  // deterministic: pools repeat
   for (TrainTestSplit& split : *splits) {
-    std::vector<int> pool;
-    for (int i = 0, t = 0; i < data.NumPoses(); ++i) {
-      if (t < static_cast<int>(split.test.size()) && split.test[t] == i) {
-        ++t;
-      } else {
-        pool.push_back(i);
-      }
-    }
+    const std::vector<int> pool = PoolOf(data.NumPoses(), split.test);
     auto it = chosen_for_pool.find(pool);
     if (it == chosen_for_pool.end()) {
-      options.count = static_cast<int>(split.train.size());
-      const PoseSelectionResult result = SelectPoses(
-          *model, model->NominalParameters(), data.q(pool, Eigen::all), Eigen::MatrixXd(), options);
-      std::vector<int> train;
-      for (int c : result.chosen) train.push_back(pool[c]);
+      std::vector<int> train =
+          ChooseRows(config, data, rule, *model, model->NominalParameters(), pool, {}, pool,
+                     static_cast<int>(split.train.size()), config.learning_curve.residual_std_mm);
       std::sort(train.begin(), train.end());
       it = chosen_for_pool.emplace(pool, train).first;
     }
@@ -66,11 +149,24 @@ class LearningCurveStudy final : public Study {
       config.Fail("learning_curve.resample_test", "the test set is data.test: nothing to resample");
     }
     if (!config.ablation.axes.empty()) config.Fail(key, "a learning curve does not combine with an ablation");
+    if (config.learning_curve.campaign) {
+      const std::vector<int>& sizes = config.learning_curve.train_sizes;
+      for (size_t k = 1; k < sizes.size(); ++k) {
+        if (sizes[k] <= sizes[k - 1]) {
+          config.Fail(key, "a campaign's sizes must increase (each round adds poses to the "
+                           "measured ones)");
+        }
+      }
+    }
   }
 
   // The splits of each training-set size, checked now.
   void Prepare(const ExperimentConfig& config, const StudyInputs& in) override {
     points_.clear();
+    if (config.learning_curve.campaign) {
+      PrepareCampaign(config, in);
+      return;
+    }
     for (const std::string& rule : config.learning_curve.selection) {
       for (int size : config.learning_curve.train_sizes) {
         Point point{config, in, rule};
@@ -99,6 +195,60 @@ class LearningCurveStudy final : public Study {
         points_.push_back(std::move(point));
       }
     }
+    CheckPoints(config, in);
+  }
+
+  // A campaign per rule and repeat from the first size's random splits (the same start for
+  // every rule), each later size by the rule with what the earlier rounds measured.
+  void PrepareCampaign(const ExperimentConfig& config, const StudyInputs& in) {
+    const std::vector<int>& sizes = config.learning_curve.train_sizes;
+    Point first{config, in, "random"};
+    first.config.split.train_size = sizes[0];
+    try {
+      first.inputs.splits =
+          !config.data.test.empty()
+              ? RandomSplits(in.num_train, sizes[0], config.split.repeats, config.seed)
+          : config.learning_curve.resample_test
+              ? ResampledTestSplits(in.data.NumPoses(), sizes[0], config.split.test_size,
+                                    config.split.repeats, config.seed)
+              : MakeSplits(first.config.split, in.data.NumPoses());
+      if (!config.data.test.empty()) {
+        for (TrainTestSplit& split : first.inputs.splits) {
+          split.test.clear();
+          for (int i = in.num_train; i < in.data.NumPoses(); ++i) split.test.push_back(i);
+        }
+      }
+      if (sizes.back() > in.data.NumPoses() - static_cast<int>(first.inputs.splits[0].test.size())) {
+        throw InputError("the last size is larger than the pool");
+      }
+    } catch (const std::exception& e) {
+      config.Fail("learning_curve.train_sizes",
+                  std::string(e.what()) + " (" + config.data.train + " has " +
+                      std::to_string(in.data.NumPoses()) + " poses)");
+    }
+    for (const std::string& rule : config.learning_curve.selection) {
+      std::vector<std::vector<std::vector<int>>> sets;  // [split][size]
+      for (size_t s = 0; s < first.inputs.splits.size(); ++s) {
+        try {
+          sets.push_back(CampaignTrainingSets(config, in.data, rule, first.inputs.splits[s],
+                                              config.seed * 1000003ULL + s));
+        } catch (const InputError& e) {
+          config.Fail("learning_curve.train_sizes", "campaign " + rule + ", repeat " +
+                                                        std::to_string(s) + ": " + e.what());
+        }
+      }
+      for (size_t k = 0; k < sizes.size(); ++k) {
+        Point point{config, in, rule};
+        point.config.split.train_size = sizes[k];
+        point.inputs.splits = first.inputs.splits;
+        for (size_t s = 0; s < sets.size(); ++s) point.inputs.splits[s].train = sets[s][k];
+        points_.push_back(std::move(point));
+      }
+    }
+    CheckPoints(config, in);
+  }
+
+  void CheckPoints(const ExperimentConfig& config, const StudyInputs& in) {
     std::vector<const std::vector<TrainTestSplit>*> split_sets = {&in.splits};
     for (const Point& point : points_) split_sets.push_back(&point.inputs.splits);
     CheckDiffusionSamples(config, split_sets);

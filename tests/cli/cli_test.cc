@@ -162,7 +162,7 @@ const std::vector<std::string>& DispatchedCommands() {
   static const std::vector<std::string> commands = {"calibrate", "run",         "config", "fit",
                                                     "predict",   "compensate",  "evaluate", "export",
                                                     "import",
-                                                    "robot",     "select-poses", "report"};
+                                                    "robot",     "select-poses", "next-poses", "report"};
   return commands;
 }
 

@@ -1,6 +1,8 @@
 // idcal select-poses end to end: deterministic files, kept poses, exclusion boxes, limits, errors.
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include <gtest/gtest.h>
 
@@ -111,6 +113,49 @@ TEST_F(SelectPoses, CandidatesKeptPosesAndGeneratedPosesFollowThePoseReadersJoin
       << err_.str();
   const NumericColumns chosen = ReadNumericColumns(Path("g.csv"), Joints());
   EXPECT_LE(chosen.values.cwiseAbs().maxCoeff(), 2 * M_PI);
+}
+
+// Issue 32: next-poses calibrates on the measured poses and chooses what to measure next.
+TEST_F(SelectPoses, NextPosesChoosesFromTheCandidatesGivenTheMeasuredPoses) {
+  // The first 20 shipped poses are measured; the other 40 are the candidates.
+  std::ifstream in(testing_util::kUr10Data);
+  std::string header, line, measured, candidates = "id,q1,q2,q3,q4,q5,q6\n";
+  std::getline(in, header);
+  measured = header + "\n";
+  for (int i = 0; std::getline(in, line); ++i) {
+    if (i < 20) {
+      measured += line + "\n";
+    } else {
+      std::stringstream row(line);
+      std::string cell, joints;
+      for (int c = 0; c < 7 && std::getline(row, cell, ','); ++c) joints += (c ? "," : "") + cell;
+      candidates += joints + "\n";
+    }
+  }
+  const std::string poses = Write("measured.csv", measured), cands = Write("cands.csv", candidates);
+  ASSERT_EQ(Run({"next-poses", "--poses", poses, "--candidates", cands, "--count", "8", "--out",
+                 Path("next.csv")}),
+            0)
+      << err_.str();
+  EXPECT_NE(out_.str().find("measured 20 poses"), std::string::npos) << out_.str();
+  EXPECT_NE(out_.str().find("predicted std-dev at"), std::string::npos) << out_.str();
+  const NumericColumns chosen = ReadNumericColumns(Path("next.csv"), {"id", "predicted_std_mm"});
+  ASSERT_EQ(chosen.values.rows(), 8);
+  for (Eigen::Index k = 0; k < 8; ++k) {
+    EXPECT_GT(chosen.values(k, 0), 20);  // candidate ids are 21..60
+    if (k > 0) {
+      EXPECT_LE(chosen.values(k, 1), chosen.values(k - 1, 1));
+    }
+  }
+  // Bad input: exit 2, nothing written.
+  EXPECT_EQ(Run({"next-poses", "--poses", poses, "--count", "3", "--out", Path("x.csv")}), 2);
+  EXPECT_EQ(Run({"next-poses", "--poses", poses, "--candidates", cands, "--count", "41", "--out",
+                 Path("x.csv")}),
+            2);
+  EXPECT_EQ(Run({"next-poses", "--poses", poses, "--generate", "50", "--count", "3", "--set",
+                 "data.train=x", "--out", Path("x.csv")}),
+            2);
+  EXPECT_FALSE(std::filesystem::exists(Path("x.csv")));
 }
 
 }  // namespace

@@ -65,6 +65,49 @@ class RunnerTest : public ::testing::Test {
   fs::path dir_;
 };
 
+// A campaign (issue 32): every rule starts from the same random poses, then adds its own; the
+// sizes must increase.
+TEST_F(RunnerTest, ACampaignStartsEveryRuleFromTheSameRandomPoses) {
+  RunOptions options;
+  const std::string head =
+      "experiment: campaign\nseed: 1\nthreads: 2\n"
+      "data: {train: " + std::string(IDCAL_SOURCE_DIR) + "/data/ur10/ur10_laser_tracker.csv}\n"
+      "split: {kind: repeated_random, test_size: 15, repeats: 2}\n"
+      "calibration: {model: mcpc}\nlearners: []\noutputs: {figures: false}\n";
+  options.config_path = WriteConfig(
+      head + "learning_curve: {train_sizes: [12, 18, 30], selection: [random, d, pipeline], "
+             "resample_test: true, campaign: true}\n");
+  options.out_dir = (dir_ / "run").string();
+  RunExperiment(options);
+  std::stringstream csv(Slurp(fs::path(options.out_dir) / "tables/learning_curve.csv"));
+  std::string line;
+  std::getline(csv, line);
+  std::map<std::string, std::map<int, std::string>> geometric;  // rule -> size -> mean
+  while (std::getline(csv, line)) {
+    std::vector<std::string> cells;
+    std::stringstream row(line);
+    for (std::string cell; std::getline(row, cell, ',');) cells.push_back(cell);
+    ASSERT_GE(cells.size(), 5u) << line;
+    geometric[cells[0]][std::stoi(cells[1])] = cells[4];
+  }
+  ASSERT_EQ(geometric.size(), 3u);
+  for (const char* rule : {"d", "pipeline"}) {
+    EXPECT_EQ(geometric[rule][12], geometric["random"][12]) << rule;
+    EXPECT_NE(geometric[rule][30], geometric["random"][30]) << rule;
+  }
+  options.config_path = WriteConfig(
+      head + "learning_curve: {train_sizes: [18, 12], resample_test: true, campaign: true}\n");
+  options.out_dir = (dir_ / "run2").string();
+  try {
+    RunExperiment(options);
+    ADD_FAILURE() << "decreasing campaign sizes were accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "learning_curve.train_sizes");
+    EXPECT_NE(e.message().find("must increase"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "run2"));
+}
+
 // A learning curve: every point tested on the same fixed rows, the geometric error falling with N.
 TEST_F(RunnerTest, LearningCurveTestsEveryTrainingSizeOnOneFixedSet) {
   RunOptions options;

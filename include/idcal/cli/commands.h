@@ -39,6 +39,8 @@ int RunImport(const std::vector<std::string>& args, std::ostream& out);
 int RunRobot(const std::vector<std::string>& args, std::ostream& out);
 // idcal select-poses: which poses to measure.
 int RunSelectPoses(const std::vector<std::string>& args, std::ostream& out);
+// idcal next-poses: which poses to measure next, given the measured ones.
+int RunNextPoses(const std::vector<std::string>& args, std::ostream& out);
 // `idcal report DIR [--out FILE] [--force]`: a self-contained HTML report of an output directory
 // (named so, not RunReport, because idcal::RunReport is the runner's result struct).
 int RunHtmlReport(const std::vector<std::string>& args, std::ostream& out);

@@ -68,6 +68,15 @@ struct LearningCurveOptions {
   // Each repeat draws its own test set (else one test set for all repeats); with a
   // deterministic rule the repeats then differ by their pools.
   bool resample_test = false;
+  // A measurement campaign: per repeat the first size's poses at random from the pool, then each
+  // later size adds its difference by the rule, chosen with the geometry fitted on the poses
+  // measured so far (the first poses change which come next); false = each size chosen afresh.
+  bool campaign = false;
+  // The pipeline rule (campaign_selection.h): instrument noise, the residual's std-dev before
+  // anything is measured (later: from the fit), the length scale in joint ranges.
+  double noise_mm = 0.05;
+  double residual_std_mm = 0.1;
+  double length_scale = 0.3;
 
   void DeclareFields(FieldVisitor* v);
 };
