@@ -7,6 +7,7 @@
 #include <vector>
 #include <memory>
 
+#include "idcal/report/html_report.h"
 #include "idcal/calibration/calibration_yaml.h"
 #include "idcal/calibration/drift.h"
 #include "idcal/calibration/geometric_fit.h"
@@ -125,6 +126,7 @@ int RunCalibrate(const std::vector<std::string>& input, std::ostream& out) {
     RenderFigures({SpectrumFigure(spectra, "Residual spectrum per joint (training poses)")}, &run);
     figure = true;
   }
+  if (config.outputs.report) WriteStagedReport(&run);  // last: it reads every file above
   run.Commit();
   for (const std::string& w : stage.warnings()) std::cerr << "warning: " << w << "\n";
   if (!stage.outliers().empty()) {

@@ -138,6 +138,9 @@ void OutputOptions::DeclareFields(FieldVisitor* v) {
                                    "labelled as such"),
            &leaky_ablation);
   v->Visit(Field("figures", "write PNG figures (gnuplot)"), &figures);
+  v->Visit(Field("report", "write report.html, the self-contained page of idcal report, into the "
+                           "output directory (calibrate and run)"),
+           &report);
 }
 
 void ExperimentConfig::DeclareFields(FieldVisitor* v) {

@@ -1,5 +1,6 @@
 // `idcal run`: loads and checks everything, then evaluates every model and learner of the
 // experiment over the same splits and writes the run directory.
+#include "idcal/report/html_report.h"
 #include "idcal/experiment/runner.h"
 
 #include <algorithm>
@@ -308,6 +309,7 @@ RunReport RunExperiment(const RunOptions& options) {
                                  config.seed, start, UtcTimestamp())
                           .Dump() +
                       "\n");
+    if (config.outputs.report) WriteStagedReport(&run);  // last: it reads every file above
     run.Commit();
     report.run_dir = run_path;
     report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -126,6 +126,12 @@ std::string RenderHtmlSummary(const ReportSources& sources) {
   return html::SummaryFragment(sources);
 }
 
+void WriteStagedReport(RunDirectory* run) {
+  ReportSources sources = ReadReportSources(run->staging_path());
+  sources.dir = run->final_path();
+  run->WriteFile("report.html", RenderHtmlReport(sources));
+}
+
 std::string RenderHtmlReport(const ReportSources& sources) {
   std::vector<std::pair<std::string, std::string>> toc;
   std::string body;

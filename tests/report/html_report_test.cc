@@ -371,13 +371,16 @@ TEST_F(HtmlReportTest, UnknownDirectoriesAreInputErrors) {
 
 TEST_F(HtmlReportTest, CommandWritesOnceAndRefusesBadDirectories) {
   const std::string dir = Calibrate();
-  ASSERT_EQ(Run({"report", dir}), 0) << err_.str();
-  EXPECT_NE(out_.str().find("calibration report"), std::string::npos) << out_.str();
-  const std::string written = Slurp(fs::path(dir) / "report.html");
-  EXPECT_EQ(written.rfind("<!DOCTYPE html>", 0), 0u);
+  // calibrate wrote the page itself (outputs.report), before its directory was committed.
+  const std::string staged = Slurp(fs::path(dir) / "report.html");
+  EXPECT_EQ(staged.rfind("<!DOCTYPE html>", 0), 0u);
+  EXPECT_EQ(staged.find(".tmp-"), std::string::npos);  // it names the final directory
   EXPECT_EQ(Run({"report", dir}), cli::kExitBadInput);  // never overwritten silently
   EXPECT_NE(err_.str().find("--force"), std::string::npos) << err_.str();
-  EXPECT_EQ(Run({"report", dir, "--force"}), 0) << err_.str();
+  ASSERT_EQ(Run({"report", dir, "--force"}), 0) << err_.str();
+  EXPECT_NE(out_.str().find("calibration report"), std::string::npos) << out_.str();
+  const std::string written = Slurp(fs::path(dir) / "report.html");
+  EXPECT_EQ(written, staged);  // the command's page
   const std::string out = (dir_ / "r.html").string();
   EXPECT_EQ(Run({"report", dir, "--out", out}), 0) << err_.str();
   EXPECT_EQ(Slurp(out), written);

@@ -97,6 +97,7 @@ struct TransferConfig {
 struct OutputOptions {
   bool leaky_ablation = false;  // also run the named leaky ablation (diffusion before split)
   bool figures = true;          // PNG figures via gnuplot
+  bool report = true;           // report.html (idcal report's page) in the output directory
 
   void DeclareFields(FieldVisitor* v);
 };

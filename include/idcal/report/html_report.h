@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "idcal/core/run_directory.h"
 #include "idcal/core/config_node.h"
 
 namespace idcal {
@@ -81,6 +82,10 @@ ReportSources CalibrationReportSources(const std::string& metrics_json,
 
 // The whole page (<!DOCTYPE html> ...), deterministic for the same sources.
 std::string RenderHtmlReport(const ReportSources& sources);
+
+// The page of a run directory still being staged, written into it as report.html
+// (outputs.report: calibrate and run); the page names the directory's final path.
+void WriteStagedReport(RunDirectory* run);
 
 // The summary alone as an HTML fragment (a <div> with its own small style), the page's first
 // section and Python's _repr_html_.
