@@ -15,15 +15,6 @@ namespace {
 
 constexpr int kMaxWorkspace = 1000;
 
-void CheckJointRows(const KinematicModel& model, const Eigen::MatrixXd& q, const char* what) {
-  if (q.rows() > 0 && q.cols() != model.NumJoints()) {
-    throw InputError(std::string("next poses: the ") + what + " have " +
-                     std::to_string(q.cols()) + " joints, model '" + model.Name() + "' has " +
-                     std::to_string(model.NumJoints()));
-  }
-  if (!q.allFinite()) throw InputError(std::string("next poses: the ") + what + " are not finite");
-}
-
 // At most kMaxWorkspace rows of w, evenly spaced.
 Eigen::MatrixXd Thin(const Eigen::MatrixXd& w) {
   if (w.rows() <= kMaxWorkspace) return w;
@@ -107,6 +98,11 @@ class ResidualProcess {
 
 }  // namespace
 
+double ResidualStdBeyondNoise(const GeometricFit& fit, const PoseDataset& poses, double noise_mm) {
+  const double rms2 = fit.Residuals(poses).squaredNorm() / (3.0 * poses.NumPoses());
+  return std::sqrt(std::max(0.0, rms2 - noise_mm * noise_mm));
+}
+
 PipelineSelectionResult SelectPosesForPipeline(const KinematicModel& model,
                                                const Eigen::VectorXd& params,
                                                const Eigen::MatrixXd& q,
@@ -114,9 +110,9 @@ PipelineSelectionResult SelectPosesForPipeline(const KinematicModel& model,
                                                const Eigen::MatrixXd& workspace,
                                                const PipelineSelectionOptions& options) {
   const Stopwatch stopwatch;
-  CheckJointRows(model, q, "candidates");
-  CheckJointRows(model, measured, "measured poses");
-  CheckJointRows(model, workspace, "workspace poses");
+  internal::CheckJointMatrix(model, q, "next poses", "candidates");
+  internal::CheckJointMatrix(model, measured, "next poses", "measured poses");
+  internal::CheckJointMatrix(model, workspace, "next poses", "workspace poses");
   if (options.count < 1 || options.count > q.rows()) {
     throw InputError("next poses: cannot choose " + std::to_string(options.count) + " of " +
                      std::to_string(q.rows()) + " candidates");
@@ -164,6 +160,7 @@ PipelineSelectionResult SelectPosesForPipeline(const KinematicModel& model,
 
   const auto workspace_variance = [&] { return (sigma * S_ref).trace() + process.WorkspaceVariance(); };
   PipelineSelectionResult result;
+  result.workspace_poses = static_cast<int>(R);
   result.initial_std_mm = std::sqrt(std::max(0.0, workspace_variance()));
   std::vector<char> taken(static_cast<size_t>(C), 0);
   for (int k = 0; k < options.count; ++k) {

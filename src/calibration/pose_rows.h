@@ -13,6 +13,11 @@
 namespace idcal {
 namespace internal {
 
+// Throws InputError "<caller>: the <what> have N joints, model 'M' has K" or "... are not
+// finite" unless q (rows; may be empty) has the model's joint count and finite angles.
+void CheckJointMatrix(const KinematicModel& model, const Eigen::MatrixXd& q, const char* caller,
+                      const char* what);
+
 // Scaled free Jacobian rows of each pose of q (3 per pose): column c is J[:, free[c]] * scale(c).
 Eigen::MatrixXd ScaledRows(const KinematicModel& model, const Eigen::VectorXd& params,
                            const Eigen::MatrixXd& q, const std::vector<int>& free,

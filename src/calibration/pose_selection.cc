@@ -70,6 +70,15 @@ Eigen::MatrixXd GeneratePoses(const RobotGeometry& robot, const PoseGenerationOp
 
 namespace internal {
 
+void CheckJointMatrix(const KinematicModel& model, const Eigen::MatrixXd& q, const char* caller,
+                      const char* what) {
+  if (q.rows() > 0 && q.cols() != model.NumJoints()) {
+    throw InputError(std::string(caller) + ": the " + what + " have " + std::to_string(q.cols()) +
+                     " joints, model '" + model.Name() + "' has " + std::to_string(model.NumJoints()));
+  }
+  if (!q.allFinite()) throw InputError(std::string(caller) + ": the " + what + " are not finite");
+}
+
 Eigen::MatrixXd ScaledRows(const KinematicModel& model, const Eigen::VectorXd& params,
                            const Eigen::MatrixXd& q, const std::vector<int>& free,
                            const Eigen::VectorXd& scale) {
@@ -350,14 +359,6 @@ class Selector {
   std::vector<double> nearest_;
 };
 
-void CheckJoints(const KinematicModel& model, const Eigen::MatrixXd& q, const char* what) {
-  if (q.rows() > 0 && q.cols() != model.NumJoints()) {
-    throw InputError(std::string("select poses: the ") + what + " have " + std::to_string(q.cols()) +
-                     " joints, model '" + model.Name() + "' has " + std::to_string(model.NumJoints()));
-  }
-  if (!q.allFinite()) throw InputError(std::string("select poses: the ") + what + " are not finite");
-}
-
 Eigen::VectorXd JointScale(const Eigen::MatrixXd& q) {
   Eigen::VectorXd range = q.colwise().maxCoeff() - q.colwise().minCoeff();
   for (Eigen::Index j = 0; j < range.size(); ++j) range(j) = range(j) > 0 ? range(j) : 1.0;
@@ -370,8 +371,8 @@ PoseSelectionResult SelectPoses(const KinematicModel& model, const Eigen::Vector
                                 const Eigen::MatrixXd& q, const Eigen::MatrixXd& keep,
                                 const PoseSelectionOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
-  CheckJoints(model, q, "candidates");
-  CheckJoints(model, keep, "kept poses");
+  internal::CheckJointMatrix(model, q, "select poses", "candidates");
+  internal::CheckJointMatrix(model, keep, "select poses", "kept poses");
   if (options.count < 1 || options.count > q.rows()) {
     throw InputError("select poses: cannot choose " + std::to_string(options.count) + " of " +
                      std::to_string(q.rows()) + " candidates");

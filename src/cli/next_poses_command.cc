@@ -70,17 +70,13 @@ int RunNextPoses(const std::vector<std::string>& args, std::ostream& out) {
   options.length_scale = flags.Has("length-scale") ? flags.GetDouble("length-scale") : 0.3;
 
   const PoseDataset measured = LoadPoseTable(flags.Get("poses"), flags.Get("dialect"));
-  NumericColumns candidates;
-  if (flags.Has("candidates")) {
-    candidates = ReadJointRows(flags.Get("candidates"), robot);
-  } else {
-    PoseGenerationOptions generate;
+  PoseGenerationOptions generate;
+  if (flags.Has("generate")) {
     generate.count = flags.GetInt("generate");
     if (generate.count < 1) throw InputError("--generate: at least 1 candidate");
     generate.seed = flags.Has("seed") ? flags.GetUnsigned("seed") : 0;
-    candidates.values = GeneratePoses(robot, generate);
-    for (long long i = 1; i <= generate.count; ++i) candidates.ids.push_back(i);
   }
+  const NumericColumns candidates = CandidatePoses(flags.Get("candidates"), generate, robot);
   Eigen::MatrixXd workspace;
   if (flags.Has("workspace")) {
     workspace = ReadJointRows(flags.Get("workspace"), robot).values;
@@ -93,9 +89,9 @@ int RunNextPoses(const std::vector<std::string>& args, std::ostream& out) {
   // The calibration on the measured poses: its parameters, and what it leaves.
   const GeometricFit fit = GeometricFit::Fit(pipeline.Geometry(), measured);
   const double rms2 = fit.Residuals(measured).squaredNorm() / (3.0 * measured.NumPoses());
-  const double noise2 = options.noise_mm * options.noise_mm;
-  options.residual_std_mm = flags.Has("residual-std") ? flags.GetDouble("residual-std")
-                                                      : std::sqrt(std::max(0.0, rms2 - noise2));
+  options.residual_std_mm = flags.Has("residual-std")
+                                ? flags.GetDouble("residual-std")
+                                : ResidualStdBeyondNoise(fit, measured, options.noise_mm);
   const PipelineSelectionResult result = SelectPosesForPipeline(
       *fit.model(), fit.parameters(), candidates.values, measured.q, workspace, options);
 
@@ -116,8 +112,7 @@ int RunNextPoses(const std::vector<std::string>& args, std::ostream& out) {
       << " calibration rms " << FormatNumber(std::sqrt(rms2)) << " mm per coordinate; residual "
       << "std-dev " << FormatNumber(options.residual_std_mm) << " mm beyond "
       << FormatNumber(options.noise_mm) << " mm noise\n"
-      << "predicted std-dev at " << std::min<Eigen::Index>(workspace.rows(), 1000)
-      << " workspace poses: " << FormatNumber(result.initial_std_mm) << " mm now, "
+      << "predicted std-dev at " << result.workspace_poses << " workspace poses: " << FormatNumber(result.initial_std_mm) << " mm now, "
       << FormatNumber(after) << " mm after these " << result.chosen.size() << " (geometry "
       << FormatNumber(result.geometry_std_mm) << ", residual " << FormatNumber(result.residual_std_mm)
       << ") in " << FormatNumber(result.seconds) << " s\n";

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "idcal/calibration/pose_selection.h"
 #include "idcal/core/error.h"
 #include "idcal/core/run_directory.h"
 #include "idcal/data/numeric_table.h"
@@ -40,6 +41,17 @@ inline NumericColumns ReadJointRows(const std::string& path, const RobotGeometry
                      robot.JointLimitMessage(j, joints.values(i, j)));
   }
   return joints;
+}
+
+// The candidates of a pose-selection command: the joint vectors of `path` under the joint rule,
+// or (path empty) generate.count poses generated inside the robot's usable ranges, ids 1..N.
+inline NumericColumns CandidatePoses(const std::string& path, const PoseGenerationOptions& generate,
+                                     const RobotGeometry& robot) {
+  if (!path.empty()) return ReadJointRows(path, robot);
+  NumericColumns candidates;
+  candidates.values = GeneratePoses(robot, generate);
+  for (long long i = 1; i <= generate.count; ++i) candidates.ids.push_back(i);
+  return candidates;
 }
 
 }  // namespace cli

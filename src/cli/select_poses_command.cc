@@ -139,13 +139,7 @@ int RunSelectPoses(const std::vector<std::string>& args, std::ostream& out) {
   const std::unique_ptr<KinematicModel> model = geometry.CreateModel(robot, MeasurementLayout());
   const int n = model->NumJoints();
 
-  NumericColumns candidates;
-  if (!options.candidates.empty()) {
-    candidates = ReadJointRows(options.candidates, robot);
-  } else {
-    candidates.values = GeneratePoses(robot, options.generate);
-    for (long long i = 1; i <= options.generate.count; ++i) candidates.ids.push_back(i);
-  }
+  NumericColumns candidates = CandidatePoses(options.candidates, options.generate, robot);
   if (!options.exclude.empty()) {
     const std::vector<int> rows = OutsideBoxes(candidates.values, options.exclude);
     NumericColumns kept;

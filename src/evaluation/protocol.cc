@@ -292,11 +292,9 @@ std::vector<int> LeakyRows(const TrainTestSplit& split) {
 std::vector<GeometricFit> FitLeakyGeometries(const PoseDataset& data,
                                              const std::vector<TrainTestSplit>& splits,
                                              const PipelineConfig& config, int num_threads) {
-  std::vector<GeometricFit> out(splits.size());
-  ParallelFor(static_cast<int>(splits.size()), num_threads, [&](int s) {
-    out[s] = GeometricFit::Fit(config.Geometry(), data.Subset(LeakyRows(splits[s])));
-  });
-  return out;
+  std::vector<TrainTestSplit> both(splits.size());
+  for (size_t s = 0; s < splits.size(); ++s) both[s].train = LeakyRows(splits[s]);
+  return FitSplitGeometries(data, both, config, num_threads);
 }
 
 ProtocolResult RunProtocol(const PoseDataset& data, const std::vector<TrainTestSplit>& splits,

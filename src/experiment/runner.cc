@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -206,7 +205,6 @@ void CheckFiniteResults(const ExperimentResults& results) {
 }  // namespace
 
 RunReport RunExperiment(const RunOptions& options) {
-  const auto t0 = std::chrono::steady_clock::now();
   const Stopwatch whole;
   const std::string start = UtcTimestamp();
   // 1. Everything that can be wrong with the input, before anything is written.
@@ -240,7 +238,7 @@ RunReport RunExperiment(const RunOptions& options) {
       study->Run(&context, &results);
       results.stages.push_back({internal::StudyKindName(study->kind()), stage.Elapsed()});
     }
-    results.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    results.seconds = whole.Elapsed().wall_seconds;
     // Never a non-finite result: the partial directory is moved aside as failed.
     CheckFiniteResults(results);
     // 4. Outputs; metrics.json and provenance last.
@@ -312,7 +310,7 @@ RunReport RunExperiment(const RunOptions& options) {
     if (config.outputs.report) WriteStagedReport(&run);  // last: it reads every file above
     run.Commit();
     report.run_dir = run_path;
-    report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    report.seconds = whole.Elapsed().wall_seconds;
     return report;
   } catch (const InputError&) {
     // Bad input writes nothing, wherever it is found: no DIR.failed-* for an input error.

@@ -97,11 +97,8 @@ std::vector<std::vector<int>> CampaignTrainingSets(const ExperimentConfig& confi
       const KinematicModel& model = fit.model() != nullptr ? *fit.model() : *fallback;
       const Eigen::VectorXd params =
           fit.model() != nullptr ? fit.parameters() : model.NominalParameters();
-      // What the fit leaves per coordinate, beyond the instrument noise.
-      const double rms2 = fit.Residuals(so_far).squaredNorm() / (3.0 * so_far.NumPoses());
-      const double noise2 = config.learning_curve.noise_mm * config.learning_curve.noise_mm;
       rows = ChooseRows(config, data, rule, model, params, remaining, measured, pool, add,
-                        std::sqrt(std::max(0.0, rms2 - noise2)));
+                        ResidualStdBeyondNoise(fit, so_far, config.learning_curve.noise_mm));
     }
     measured.insert(measured.end(), rows.begin(), rows.end());
     sets.push_back(measured);
@@ -171,26 +168,7 @@ class LearningCurveStudy final : public Study {
       for (int size : config.learning_curve.train_sizes) {
         Point point{config, in, rule};
         point.config.split.train_size = size;
-        try {
-          if (!config.data.test.empty()) {
-            // Training poses drawn from data.train, the whole of data.test tested.
-            point.inputs.splits = RandomSplits(in.num_train, size, config.split.repeats, config.seed);
-            for (TrainTestSplit& split : point.inputs.splits) {
-              split.test.clear();
-              for (int i = in.num_train; i < in.data.NumPoses(); ++i) split.test.push_back(i);
-            }
-          } else {
-            point.inputs.splits =
-                config.learning_curve.resample_test
-                    ? ResampledTestSplits(in.data.NumPoses(), size, config.split.test_size,
-                                          config.split.repeats, config.seed)
-                    : MakeSplits(point.config.split, in.data.NumPoses());
-          }
-        } catch (const std::exception& e) {
-          config.Fail("learning_curve.train_sizes",
-                      std::string(e.what()) + " (" + config.data.train + " has " +
-                          std::to_string(in.data.NumPoses()) + " poses)");
-        }
+        point.inputs.splits = SplitsOfSize(config, in, size);
         if (rule != "random") ChooseTrainingPoses(config, in.data, rule, &point.inputs.splits);
         points_.push_back(std::move(point));
       }
@@ -202,35 +180,17 @@ class LearningCurveStudy final : public Study {
   // every rule), each later size by the rule with what the earlier rounds measured.
   void PrepareCampaign(const ExperimentConfig& config, const StudyInputs& in) {
     const std::vector<int>& sizes = config.learning_curve.train_sizes;
-    Point first{config, in, "random"};
-    first.config.split.train_size = sizes[0];
-    try {
-      first.inputs.splits =
-          !config.data.test.empty()
-              ? RandomSplits(in.num_train, sizes[0], config.split.repeats, config.seed)
-          : config.learning_curve.resample_test
-              ? ResampledTestSplits(in.data.NumPoses(), sizes[0], config.split.test_size,
-                                    config.split.repeats, config.seed)
-              : MakeSplits(first.config.split, in.data.NumPoses());
-      if (!config.data.test.empty()) {
-        for (TrainTestSplit& split : first.inputs.splits) {
-          split.test.clear();
-          for (int i = in.num_train; i < in.data.NumPoses(); ++i) split.test.push_back(i);
-        }
-      }
-      if (sizes.back() > in.data.NumPoses() - static_cast<int>(first.inputs.splits[0].test.size())) {
-        throw InputError("the last size is larger than the pool");
-      }
-    } catch (const std::exception& e) {
+    const std::vector<TrainTestSplit> first = SplitsOfSize(config, in, sizes[0]);
+    if (sizes.back() > in.data.NumPoses() - static_cast<int>(first[0].test.size())) {
       config.Fail("learning_curve.train_sizes",
-                  std::string(e.what()) + " (" + config.data.train + " has " +
+                  "the last size is larger than the pool (" + config.data.train + " has " +
                       std::to_string(in.data.NumPoses()) + " poses)");
     }
     for (const std::string& rule : config.learning_curve.selection) {
       std::vector<std::vector<std::vector<int>>> sets;  // [split][size]
-      for (size_t s = 0; s < first.inputs.splits.size(); ++s) {
+      for (size_t s = 0; s < first.size(); ++s) {
         try {
-          sets.push_back(CampaignTrainingSets(config, in.data, rule, first.inputs.splits[s],
+          sets.push_back(CampaignTrainingSets(config, in.data, rule, first[s],
                                               config.seed * 1000003ULL + s));
         } catch (const InputError& e) {
           config.Fail("learning_curve.train_sizes", "campaign " + rule + ", repeat " +
@@ -240,12 +200,41 @@ class LearningCurveStudy final : public Study {
       for (size_t k = 0; k < sizes.size(); ++k) {
         Point point{config, in, rule};
         point.config.split.train_size = sizes[k];
-        point.inputs.splits = first.inputs.splits;
+        point.inputs.splits = first;
         for (size_t s = 0; s < sets.size(); ++s) point.inputs.splits[s].train = sets[s][k];
         points_.push_back(std::move(point));
       }
     }
     CheckPoints(config, in);
+  }
+
+  // The splits of one training-set size: from data.train with the whole of data.test tested,
+  // or random splits of data.train with split.test_size test poses (drawn per repeat with
+  // resample_test). A size the data cannot give fails at learning_curve.train_sizes.
+  static std::vector<TrainTestSplit> SplitsOfSize(const ExperimentConfig& config,
+                                                  const StudyInputs& in, int size) {
+    std::vector<TrainTestSplit> splits;
+    try {
+      if (!config.data.test.empty()) {
+        splits = RandomSplits(in.num_train, size, config.split.repeats, config.seed);
+        for (TrainTestSplit& split : splits) {
+          split.test.clear();
+          for (int i = in.num_train; i < in.data.NumPoses(); ++i) split.test.push_back(i);
+        }
+      } else if (config.learning_curve.resample_test) {
+        splits = ResampledTestSplits(in.data.NumPoses(), size, config.split.test_size,
+                                     config.split.repeats, config.seed);
+      } else {
+        SplitOptions options = config.split;
+        options.train_size = size;
+        splits = MakeSplits(options, in.data.NumPoses());
+      }
+    } catch (const std::exception& e) {
+      config.Fail("learning_curve.train_sizes",
+                  std::string(e.what()) + " (" + config.data.train + " has " +
+                      std::to_string(in.data.NumPoses()) + " poses)");
+    }
+    return splits;
   }
 
   void CheckPoints(const ExperimentConfig& config, const StudyInputs& in) {

@@ -22,6 +22,7 @@
 
 #include <Eigen/Core>
 
+#include "idcal/calibration/geometric_fit.h"
 #include "idcal/calibration/identifiability.h"
 #include "idcal/kinematics/kinematic_model.h"
 
@@ -38,12 +39,17 @@ struct PipelineSelectionOptions {
 
 struct PipelineSelectionResult {
   std::vector<int> chosen;                 // candidate indices, in the order added
+  int workspace_poses = 0;                 // the reference poses used (at most 1000)
   double initial_std_mm = 0.0;             // predicted std-dev at the workspace before any
   std::vector<double> predicted_std_mm;    // ... and after each added pose
   double geometry_std_mm = 0.0;            // the geometric part of the final value
   double residual_std_mm = 0.0;            // the residual part of the final value
   double seconds = 0.0;
 };
+
+// The residual std-dev per coordinate the pipeline rule assumes after `fit` on `poses`: the RMS
+// of its residuals per coordinate beyond the instrument noise (0 when within it).
+double ResidualStdBeyondNoise(const GeometricFit& fit, const PoseDataset& poses, double noise_mm);
 
 // Chooses options.count of the candidates `q` (rows [rad]) given the `measured` poses (rows; may
 // be empty) for the reference poses `workspace` (rows; at most 1000 are used, evenly spaced),
